@@ -1,0 +1,84 @@
+"""Piecewise Chebyshev tables of the scaled Bessel set, for the compiled tracer.
+
+Numba cannot call SciPy's Bessel functions from a cached kernel (a ctypes pointer is a
+dynamic global), so the kernel evaluates Chebyshev interpolants whose coefficients are
+computed here from :func:`scipy.special` and passed in as an array. On pieces of width
+``PIECE_WIDTH`` in ``s`` with ``CHEB_DEGREE`` the interpolation error is far below
+double rounding (the Chebyshev remainder bound is ``2 (h/2)^(n+1) / (n+1)!`` times
+the size of the (n+1)-th derivative, which is <= 1 for these functions); what remains
+is SciPy's own accuracy, checked against mpmath in the tests.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from ._determinant import bessel_set_numpy
+
+__all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval"]
+
+#: Width of one Chebyshev piece in the Bessel argument s (dimensionless).
+PIECE_WIDTH = 2.0
+#: Polynomial degree on each piece.
+CHEB_DEGREE = 18
+
+_CACHE: dict[int, np.ndarray] = {}
+
+
+def bessel_table(s_max: float) -> np.ndarray:
+    """Coefficients covering ``0 <= s <= s_max``: shape (2, 3, pieces, degree + 1).
+
+    Axis 0 is the oscillatory set (J) and the modified, scaled set (I); axis 1 is
+    f0, f1, f2. Tables are cached by their piece count, rounded up to a power of two.
+    """
+    pieces = max(8, 1 << math.ceil(math.log2(max(s_max, 1.0) / PIECE_WIDTH + 1)))
+    if pieces not in _CACHE:
+        n = CHEB_DEGREE + 1
+        k = np.arange(n)
+        t = np.cos(np.pi * (k + 0.5) / n)  # Chebyshev points of the first kind
+        left = np.arange(pieces)[:, None] * PIECE_WIDTH
+        s = left + 0.5 * PIECE_WIDTH * (t[None, :] + 1.0)
+        # c_j = (2/n) sum_k f(t_k) cos(pi j (k + 1/2) / n), with c_0 halved
+        basis = np.cos(np.pi * np.outer(np.arange(n), k + 0.5) / n) * (2.0 / n)
+        basis[0] *= 0.5
+        tab = np.empty((2, 3, pieces, n))
+        for kind, sign in enumerate((1.0, -1.0)):
+            vals = bessel_set_numpy(sign * s * s)[:3]
+            for m in range(3):
+                tab[kind, m] = vals[m] @ basis.T
+        _CACHE[pieces] = tab
+    return _CACHE[pieces]
+
+
+@numba.njit(cache=True)
+def _clenshaw(c, t):
+    b1 = 0.0
+    b2 = 0.0
+    t2 = 2.0 * t
+    for j in range(c.shape[0] - 1, 0, -1):
+        b1, b2 = t2 * b1 - b2 + c[j], b1
+    return t * b1 - b2 + c[0]
+
+
+@numba.njit(cache=True)
+def table_eval(z, tab):
+    """``(f0, f1, f2, s_mod)`` at real ``z`` from a table; NaN outside its range."""
+    if z >= 0.0:
+        kind = 0
+        s = math.sqrt(z)
+        smod = 0.0
+    else:
+        kind = 1
+        s = math.sqrt(-z)
+        smod = s
+    i = int(s / PIECE_WIDTH)
+    if i >= tab.shape[2]:
+        return math.nan, math.nan, math.nan, smod
+    t = 2.0 * (s - i * PIECE_WIDTH) / PIECE_WIDTH - 1.0
+    f0 = _clenshaw(tab[kind, 0, i], t)
+    f1 = _clenshaw(tab[kind, 1, i], t)
+    f2 = _clenshaw(tab[kind, 2, i], t)
+    return f0, f1, f2, smod

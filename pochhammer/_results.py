@@ -1,0 +1,199 @@
+"""Result objects of the tracer: they export and plot themselves."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ._rod import Rod
+
+__all__ = ["ModeSet", "Branch", "DispersionCurves", "CSV_COLUMNS"]
+
+#: Column order of :meth:`DispersionCurves.to_csv` (one row per root).
+CSV_COLUMNS = ("frequency_hz", "mode", "wavenumber_rad_m", "phase_velocity_m_s",
+               "group_velocity_m_s")
+
+
+def _json_number(v: float):
+    # JSON has no infinity: the phase speed at a cutoff (k = 0) is written as null
+    return float(v) if math.isfinite(v) else None
+
+
+@dataclass(frozen=True)
+class ModeSet:
+    """Every propagating L(0,n) mode at one frequency, ordered by wavenumber.
+
+    Attributes
+    ----------
+    frequency : float
+        Frequency f, Hz.
+    wavenumber : ndarray
+        Axial wavenumber k, rad/m, ascending.
+    phase_velocity, group_velocity : ndarray
+        m/s. The group velocity is negative on a backward-wave branch; the phase speed
+        is ``inf`` exactly at a cutoff (k = 0).
+    label : tuple of str
+        ``"L(0,n)"`` for each root; ``mode`` holds n.
+    converged, residual : ndarray
+        Per root: converged flag, and backward error |D| / (|k D_k| + |omega D_omega|).
+    """
+
+    frequency: float
+    wavenumber: np.ndarray
+    phase_velocity: np.ndarray
+    group_velocity: np.ndarray
+    mode: np.ndarray
+    label: tuple
+    converged: np.ndarray
+    residual: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.wavenumber.size)
+
+
+@dataclass(frozen=True)
+class Branch:
+    """One traced branch L(0,n), its roots ordered by wavenumber (SI units).
+
+    Ordered by k, the points follow the curve through a zero-group-velocity point,
+    where frequency turns back.
+    """
+
+    mode: int
+    cutoff_hz: float
+    frequency: np.ndarray
+    wavenumber: np.ndarray
+    phase_velocity: np.ndarray
+    group_velocity: np.ndarray
+    converged: np.ndarray
+    residual: np.ndarray
+
+    @property
+    def label(self) -> str:
+        return f"L(0,{self.mode})"
+
+
+@dataclass(frozen=True)
+class DispersionCurves:
+    """Dispersion curves of the longitudinal modes of a rod.
+
+    Attributes
+    ----------
+    rod : Rod
+    frequencies : ndarray
+        The frequencies asked for, Hz.
+    branches : tuple of Branch
+        L(0,1), L(0,2), ... (only branches with at least one root).
+    """
+
+    rod: Rod
+    frequencies: np.ndarray
+    branches: tuple = field(default_factory=tuple)
+
+    def branch(self, mode: int) -> Branch:
+        """The branch L(0, mode); raises KeyError if it has no root here."""
+        for b in self.branches:
+            if b.mode == mode:
+                return b
+        raise KeyError(f"mode={mode!r}: L(0,{mode}) has no root at these frequencies "
+                       f"(modes present: {[b.mode for b in self.branches]})")
+
+    def rows(self):
+        """One tuple per root in :data:`CSV_COLUMNS` order, by frequency then wavenumber."""
+        out = []
+        for b in self.branches:
+            for i in range(b.wavenumber.size):
+                out.append((float(b.frequency[i]), b.label, float(b.wavenumber[i]),
+                            float(b.phase_velocity[i]), float(b.group_velocity[i])))
+        out.sort(key=lambda row: (row[0], row[2]))
+        return out
+
+    def to_csv(self, path) -> Path:
+        """Write one row per root with columns :data:`CSV_COLUMNS`; returns the path."""
+        path = Path(path)
+        with path.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(CSV_COLUMNS)
+            for row in self.rows():
+                w.writerow([repr(v) if isinstance(v, float) else v for v in row])
+        return path
+
+    def to_dict(self) -> dict:
+        """Plain-Python form (JSON-ready); infinite phase speeds become None."""
+        rod = self.rod
+        return {
+            "rod": {"radius_m": rod.radius, "density_kg_m3": rod.density,
+                    "youngs_modulus_pa": rod.youngs_modulus, "poisson_ratio": rod.poisson_ratio,
+                    "c_p_m_s": rod.c_p, "c_s_m_s": rod.c_s, "c_bar_m_s": rod.c_bar,
+                    "c_rayleigh_m_s": rod.c_rayleigh},
+            "frequencies_hz": [float(f) for f in self.frequencies],
+            "branches": [{
+                "mode": b.label,
+                "cutoff_hz": b.cutoff_hz,
+                "frequency_hz": b.frequency.tolist(),
+                "wavenumber_rad_m": b.wavenumber.tolist(),
+                "phase_velocity_m_s": [_json_number(v) for v in b.phase_velocity],
+                "group_velocity_m_s": b.group_velocity.tolist(),
+            } for b in self.branches],
+        }
+
+    def to_json(self, path) -> Path:
+        """Write :meth:`to_dict` as JSON; returns the path."""
+        path = Path(path)
+        path.write_text(json.dumps(self.to_dict(), indent=1))
+        return path
+
+    def plot(self, ax=None, *, quantity: str = "both", x_axis: str = "frequency",
+             max_speed: float | None = None):
+        """Plot phase and/or group velocity of every branch.
+
+        Parameters
+        ----------
+        ax : matplotlib Axes or sequence of two Axes, optional
+            Where to draw; new axes are made if omitted.
+        quantity : {"both", "phase", "group"}
+        x_axis : {"frequency", "dimensionless"}
+            Frequency in kHz, or omega a / c_s.
+        max_speed : float, optional
+            Upper limit of the velocity axis, m/s (default 2.5 c_p, since phase speeds
+            diverge at cutoffs).
+
+        Returns
+        -------
+        list of matplotlib Line2D
+        """
+        import matplotlib.pyplot as plt
+
+        if quantity not in ("both", "phase", "group"):
+            raise ValueError(f"quantity={quantity!r} must be 'both', 'phase' or 'group'")
+        if x_axis not in ("frequency", "dimensionless"):
+            raise ValueError(f"x_axis={x_axis!r} must be 'frequency' or 'dimensionless'")
+        kinds = ["phase", "group"] if quantity == "both" else [quantity]
+        if ax is None:
+            _, axes = plt.subplots(len(kinds), 1, figsize=(7, 3.2 * len(kinds)), sharex=True,
+                                   squeeze=False)
+            axes = list(axes[:, 0])
+        else:
+            axes = list(np.atleast_1d(ax))
+            if len(axes) != len(kinds):
+                raise ValueError(f"ax holds {len(axes)} axes; quantity={quantity!r} needs {len(kinds)}")
+        scale = 1e-3 if x_axis == "frequency" else 2 * np.pi * self.rod.radius / self.rod.c_s
+        xlabel = "frequency f (kHz)" if x_axis == "frequency" else r"$\omega a / c_s$"
+        top = max_speed if max_speed is not None else 2.5 * self.rod.c_p
+        lines = []
+        for kind, a in zip(kinds, axes):
+            for b in self.branches:
+                v = b.phase_velocity if kind == "phase" else b.group_velocity
+                lines += a.plot(b.frequency * scale, v, lw=1.2, label=b.label)
+            a.set_ylabel(f"{kind} velocity (m/s)")
+            a.set_ylim(min(0.0, min((b.group_velocity.min() for b in self.branches),
+                                    default=0.0)) if kind == "group" else 0.0, top)
+            a.grid(alpha=0.3)
+        axes[-1].set_xlabel(xlabel)
+        axes[0].legend(fontsize=7, ncol=4, loc="upper right")
+        return lines

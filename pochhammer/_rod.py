@@ -1,0 +1,128 @@
+"""The rod: an isotropic, linear-elastic, solid circular cylinder (SI units)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+from scipy.optimize import brentq
+
+from ._validation import require_in_open_interval, require_positive
+
+__all__ = ["Rod", "PAPER_ROD", "rayleigh_speed_ratio"]
+
+
+def rayleigh_speed_ratio(poisson_ratio: float) -> float:
+    """Return c_R / c_s, the exact root of the Rayleigh equation.
+
+    Solves ``(2 - xi^2)^2 = 4 sqrt(1 - xi^2 c_s^2/c_p^2) sqrt(1 - xi^2)`` for
+    ``0 < xi < 1``. The function is divided by ``xi^2`` so that the trivial root
+    ``xi = 0`` is removed and the bracket ``(0, 1]`` holds exactly one sign change.
+    """
+    nu = require_in_open_interval("poisson_ratio", poisson_ratio, -1.0, 0.5)
+    kinv2 = (1.0 - 2.0 * nu) / (2.0 * (1.0 - nu))  # (c_s / c_p)^2
+
+    def f(xi: float) -> float:
+        x2 = xi * xi
+        return ((2.0 - x2) ** 2 - 4.0 * math.sqrt(1.0 - x2 * kinv2) * math.sqrt(1.0 - x2)) / x2
+
+    return brentq(f, 1e-6, 1.0, xtol=1e-16, rtol=8.9e-16, maxiter=200)
+
+
+@dataclass(frozen=True)
+class Rod:
+    """A solid isotropic elastic rod.
+
+    Parameters
+    ----------
+    radius : float
+        Rod radius a, m (> 0).
+    density : float
+        Mass density rho, kg/m^3 (> 0).
+    youngs_modulus : float
+        Young's modulus E, Pa (> 0).
+    poisson_ratio : float
+        Poisson ratio nu, dimensionless, ``-1 < nu < 0.5``. The tracer is tested for
+        ``0 <= nu <= 0.499``.
+
+    Notes
+    -----
+    Derived speeds (m/s): ``c_p`` (dilatational), ``c_s`` (shear), ``c_bar`` (bar
+    speed sqrt(E/rho)), ``c_rayleigh`` (exact root of the Rayleigh equation).
+
+    Examples
+    --------
+    >>> from pochhammer import Rod
+    >>> rod = Rod(radius=5.1e-3, density=7850.66, youngs_modulus=208.72e9, poisson_ratio=0.3)
+    >>> round(rod.c_bar, 1)
+    5156.2
+    """
+
+    radius: float
+    density: float
+    youngs_modulus: float
+    poisson_ratio: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "radius", require_positive("radius", self.radius))
+        object.__setattr__(self, "density", require_positive("density", self.density))
+        object.__setattr__(self, "youngs_modulus",
+                           require_positive("youngs_modulus", self.youngs_modulus))
+        object.__setattr__(self, "poisson_ratio",
+                           require_in_open_interval("poisson_ratio", self.poisson_ratio, -1.0, 0.5))
+
+    @classmethod
+    def from_speeds(cls, *, radius: float, density: float, c_p: float, c_s: float) -> "Rod":
+        """Build a rod from its bulk speeds (m/s); requires ``c_p > c_s * sqrt(4/3)``."""
+        c_p = require_positive("c_p", c_p)
+        c_s = require_positive("c_s", c_s)
+        if c_p * c_p <= 4.0 / 3.0 * c_s * c_s:
+            raise ValueError(f"c_p={c_p!r} must exceed c_s*sqrt(4/3)={c_s * math.sqrt(4 / 3)!r} "
+                             "(Poisson ratio > -1)")
+        r = (c_s / c_p) ** 2
+        nu = (1.0 - 2.0 * r) / (2.0 * (1.0 - r))
+        rho = require_positive("density", density)
+        youngs = 2.0 * rho * c_s * c_s * (1.0 + nu)
+        return cls(radius=radius, density=rho, youngs_modulus=youngs, poisson_ratio=nu)
+
+    @property
+    def shear_modulus(self) -> float:
+        """Shear modulus G = E / (2 (1 + nu)), Pa."""
+        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+
+    @property
+    def c_s(self) -> float:
+        """Shear (transverse) bulk speed, m/s."""
+        return math.sqrt(self.shear_modulus / self.density)
+
+    @property
+    def c_p(self) -> float:
+        """Dilatational (longitudinal) bulk speed, m/s."""
+        nu = self.poisson_ratio
+        return math.sqrt(self.youngs_modulus * (1 - nu) / (self.density * (1 + nu) * (1 - 2 * nu)))
+
+    @property
+    def c_bar(self) -> float:
+        """Bar speed c_0 = sqrt(E / rho), m/s: the long-wave limit of L(0,1)."""
+        return math.sqrt(self.youngs_modulus / self.density)
+
+    @cached_property
+    def c_rayleigh(self) -> float:
+        """Rayleigh surface-wave speed, m/s: the short-wave limit of L(0,1)."""
+        return self.c_s * rayleigh_speed_ratio(self.poisson_ratio)
+
+    @property
+    def speed_ratio_squared(self) -> float:
+        """(c_s / c_p)^2 = (1 - 2 nu) / (2 (1 - nu)), the only material number in the curves."""
+        nu = self.poisson_ratio
+        return (1.0 - 2.0 * nu) / (2.0 * (1.0 - nu))
+
+    def scaled(self, factor: float) -> "Rod":
+        """The same rod with its radius multiplied by ``factor`` (scaling law tests)."""
+        return Rod(self.radius * require_positive("factor", factor), self.density,
+                   self.youngs_modulus, self.poisson_ratio)
+
+
+# The study's rod (Knak et al., Materials 15 (2022) 2738): D = 10.2 mm.
+PAPER_ROD = Rod(radius=5.1e-3, density=7850.66, youngs_modulus=208.72e9, poisson_ratio=0.3)

@@ -1,0 +1,270 @@
+"""Root tracer for L(0,n): cutoffs, branch continuation, root queries, mpmath polish.
+
+All tolerances are named module-level defaults (dimensionless unless said otherwise).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mpmath
+import numpy as np
+from scipy import special
+from scipy.optimize import brentq
+
+from . import _kernels as K
+from ._bessel_table import bessel_table
+from ._determinant import combine
+from ._validation import as_float_array, require_positive
+
+__all__ = ["TracerError", "RTOL", "NEWTON_TOL", "PREDICTOR_TOL", "GAP_FRACTION",
+           "MAX_STEP", "MIN_STEP", "INCLUDE_FACTOR", "MPMATH_MAX_SHIFT", "Roots",
+           "cutoffs_dimensionless", "solve_roots"]
+
+#: Default relative tolerance on the wavenumber k of every returned root.
+RTOL = 1e-12
+#: Relative tolerance of the inner Newton iteration in w = omega a / c_s at fixed k.
+NEWTON_TOL = 1e-14
+#: Continuation: largest accepted predictor-corrector distance in w (controls the
+#: step, and so how good the interpolated first guesses of the root queries are).
+PREDICTOR_TOL = 1e-4
+#: Continuation: the corrector may move at most this fraction of the distance to the
+#: neighbouring branch (guards against jumping to it at a near-crossing).
+GAP_FRACTION = 0.2
+#: Largest and smallest continuation step in x = k a.
+MAX_STEP = 0.1
+MIN_STEP = 1e-13
+#: Branches whose cutoff lies below INCLUDE_FACTOR * w_max + 1 are traced, so that a
+#: backward-wave branch whose cutoff is above the highest frequency asked for, but whose
+#: zero-group-velocity minimum is below it, is not missed.
+INCLUDE_FACTOR = 1.25
+#: Iteration cap of every Newton iteration.
+MAX_ITER = 60
+#: mpmath polish: a root that moves by more than this relative amount is not trusted
+#: (it would have converged to another root) and is reported as not converged.
+MPMATH_MAX_SHIFT = 1e-6
+
+_STATUS_TEXT = {
+    K.STATUS_CAPACITY: "ran out of sample storage",
+    K.STATUS_STEP_UNDERFLOW: "could not separate two branches (step below MIN_STEP)",
+    K.STATUS_RUNAWAY: "a branch never left the frequency window",
+}
+
+
+class TracerError(RuntimeError):
+    """The tracer could not guarantee a complete, unjumped set of roots."""
+
+
+def _cutoff_family_alpha(r: float, w_limit: float) -> np.ndarray:
+    """Roots of 2 J1(p)/p - J0(p)/r = 0 (p = alpha a = w sqrt(r)), as w <= w_limit."""
+    p_max = w_limit * math.sqrt(r)
+    if p_max <= 0:
+        return np.empty(0)
+
+    def g(p):
+        return 2.0 * special.j1(p) / p - special.j0(p) / r
+
+    # Roots of g are about pi apart; a 0.05 grid cannot hold two in one cell.
+    grid = np.arange(1e-3, p_max + 0.05, 0.05)
+    vals = g(grid)
+    idx = np.nonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)[0]
+    roots = [brentq(g, grid[i], grid[i + 1], xtol=1e-15, rtol=8.9e-16) for i in idx]
+    return np.asarray([p / math.sqrt(r) for p in roots if p <= p_max])
+
+
+def cutoffs_dimensionless(r: float, w_limit: float) -> np.ndarray:
+    """Exact cutoffs w = omega a / c_s of L(0,2), L(0,3), ... up to ``w_limit``.
+
+    At k = 0 the determinant factorises into ``J1(w) = 0`` and
+    ``2 J1(p) - p J0(p) / r = 0`` with ``p = w sqrt(r)`` (SPEC section 2).
+    """
+    n = int(w_limit / math.pi) + 3
+    fam_beta = special.jn_zeros(1, n)
+    fam_beta = fam_beta[fam_beta <= w_limit]
+    return np.sort(np.concatenate([fam_beta, _cutoff_family_alpha(r, w_limit)]))
+
+
+@dataclass(frozen=True)
+class _Branches:
+    """Traced branches as monotone node sets (dimensionless)."""
+
+    r: float
+    w_max: float
+    nodes_x: np.ndarray
+    nodes_w: np.ndarray
+    nodes_s: np.ndarray
+    node_start: np.ndarray
+    cutoffs: np.ndarray  # w at x = 0 of every traced branch (0 for L(0,1))
+
+
+def _form(r: float) -> int:
+    """nu = 0 exactly (r = 1/2) has an exact plane-wave factor that crosses every branch."""
+    return K.FORM_NU0 if r == 0.5 else K.FORM_GENERAL
+
+
+def _trace(r: float, w_max: float, *, rtol: float):
+    nu = (1.0 - 2.0 * r) / (2.0 * (1.0 - r))
+    form = _form(r)
+    w_inc = INCLUDE_FACTOR * w_max + 1.0
+    cut = cutoffs_dimensionless(r, w_inc)
+    if form == K.FORM_NU0:
+        # the branch through the origin is the plane-wave line, handled in closed form
+        w_start = cut
+        slope_start = np.zeros_like(w_start)
+    else:
+        w_start = np.concatenate([[0.0], cut])
+        slope_start = np.zeros_like(w_start)
+        slope_start[0] = math.sqrt(2.0 * (1.0 + nu))  # c_0/c_s: L(0,1) leaves the origin at c_0
+    # L(0,1) phase speed stays above ~0.8 c_s * (c_R/c_s) >= 0.7 c_s, so every branch has
+    # left [0, w_drop] well before x_cap.
+    w_drop = w_max * (1.0 + 1e-12) + 1e-12
+    x_cap = 2.0 * w_inc / 0.7 + 2.0
+    tab = bessel_table(1.5 * max(x_cap, w_inc) + 4.0)
+    cap = 4096 + int(200 * w_inc)
+    for _ in range(6):
+        status, count, xs, W, S, end = K.trace(
+            r, form, w_start, slope_start, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
+            GAP_FRACTION, NEWTON_TOL, MAX_ITER, cap, x_cap, tab)
+        if status != K.STATUS_CAPACITY:
+            break
+        cap *= 4
+    if status != K.STATUS_OK:
+        x = xs[count - 1]
+        act = W[count - 1][np.isfinite(W[count - 1])]
+        raise TracerError(f"tracing failed: {_STATUS_TEXT.get(status, status)} at x = k a = {x:.6g}"
+                          f" (branch values w = omega a/c_s = {np.array2string(act, precision=6)})")
+    nx, nw, ns, starts = [], [], [], [0]
+    for b in range(w_start.size):
+        bx, bw, bs, ok = K.branch_nodes(xs, W[:, b], S[:, b], int(end[b]), r, form, tab, rtol,
+                                        NEWTON_TOL, MAX_ITER)
+        if not ok:
+            raise TracerError(f"could not locate the zero-group-velocity point of L(0,{b + 1})"
+                              f" near x = k a = {bx[0]:.6g}")
+        nx.append(bx)
+        nw.append(bw)
+        ns.append(bs)
+        starts.append(starts[-1] + bx.size)
+    return _Branches(r, w_max, np.concatenate(nx), np.concatenate(nw), np.concatenate(ns),
+                     np.asarray(starts, dtype=np.int64), np.concatenate([[0.0], cut])), tab
+
+
+@dataclass(frozen=True)
+class Roots:
+    """Every root at a set of frequencies (dimensionless and in SI units).
+
+    One entry per root: ``query`` (index into the frequencies asked for), ``mode``
+    (n of L(0,n)), ``x`` (k a), ``w`` (omega a / c_s), ``slope`` (dw/dx = c_g/c_s),
+    ``converged`` and ``residual`` (backward error |D| / (|k D_k| + |omega D_omega|)).
+    """
+
+    query: np.ndarray
+    mode: np.ndarray
+    x: np.ndarray
+    w: np.ndarray
+    slope: np.ndarray
+    converged: np.ndarray
+    residual: np.ndarray
+    cutoffs: np.ndarray
+
+
+def _mp_bessel_set(z):
+    if z == 0:
+        return mpmath.mpf(1), mpmath.mpf(1) / 2, mpmath.mpf(1) / 8
+    if z > 0:
+        s = mpmath.sqrt(z)
+        return mpmath.besselj(0, s), mpmath.besselj(1, s) / s, mpmath.besselj(2, s) / z
+    s = mpmath.sqrt(-z)
+    return mpmath.besseli(0, s), mpmath.besseli(1, s) / s, mpmath.besseli(2, s) / (s * s)
+
+
+def mp_determinant(x, w, r):
+    """(D, D_x, D_w) in the current mpmath precision (unscaled)."""
+    x, w, r = mpmath.mpf(x), mpmath.mpf(w), mpmath.mpf(r)
+    fa = _mp_bessel_set(r * w * w - x * x)
+    fb = _mp_bessel_set(w * w - x * x)
+    return combine(x, w, r, *fa, *fb)
+
+
+def _mp_polish(x: float, w: float, r: float, dps: int):
+    """Newton in x at fixed w at ``dps`` digits. Returns (x, dw/dx, converged, residual)."""
+    with mpmath.workdps(dps):
+        xm, wm, rm = mpmath.mpf(x), mpmath.mpf(w), mpmath.mpf(r)
+        tol = mpmath.mpf(10) ** (-dps + 3)
+        ok = False
+        for _ in range(MAX_ITER):
+            D, Dx, Dw = mp_determinant(xm, wm, rm)
+            if Dx == 0:
+                break
+            step = D / Dx
+            xm -= step
+            if abs(step) <= tol * abs(xm):
+                ok = True
+                break
+        D, Dx, Dw = mp_determinant(xm, wm, rm)
+        den = abs(xm * Dx) + abs(wm * Dw)
+        res = float(abs(D) / den) if den else 0.0
+        moved = abs(float(xm) - x) > MPMATH_MAX_SHIFT * max(abs(x), 1e-300)
+        return float(xm), float(-Dx / Dw), ok and not moved, res
+
+
+def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
+    """nu = 0: add the exact line w = sqrt(2) x and number all roots by their rank at fixed k.
+
+    Ranking at fixed k is the labelling the nu -> 0+ limit gives (there the crossings are
+    avoided), so L(0,1) follows the line up to its first crossing and then tends to c_R.
+    """
+    sq2 = math.sqrt(2.0)
+    # a traced root lies above the line (gets one more rank) where its phase speed < c_p
+    mode = mode + (sq2 * x < w[query]).astype(np.int64)
+    xl = w / sq2
+    below = np.zeros(w.size, dtype=np.int64)
+    for b in range(br.node_start.size - 1):
+        nx = br.nodes_x[br.node_start[b]:br.node_start[b + 1]]
+        nw = br.nodes_w[br.node_start[b]:br.node_start[b + 1]]
+        for i in np.flatnonzero(xl <= nx[-1]):  # beyond its last node a branch is above w_max
+            guess = float(np.interp(xl[i], nx, nw))
+            wb, ok, _, _ = K.newton_w(xl[i], guess, br.r, K.FORM_NU0, tab, NEWTON_TOL, MAX_ITER)
+            below[i] += (wb if ok else guess) < w[i]
+    return (np.concatenate([query, np.arange(w.size)]), np.concatenate([mode, below]),
+            np.concatenate([x, xl]), np.concatenate([slope, np.full(w.size, sq2)]),
+            np.concatenate([conv, np.ones(w.size, dtype=bool)]),
+            np.concatenate([res, np.zeros(w.size)]))
+
+
+def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str = "double",
+                dps: int = 30, strict: bool = True) -> Roots:
+    """Every L(0,n) root at the dimensionless frequencies ``w`` (>= 0)."""
+    rtol = require_positive("rtol", rtol)
+    if not rtol < 1.0:
+        raise ValueError(f"rtol={rtol!r} must be < 1")
+    if precision not in ("double", "mpmath"):
+        raise ValueError(f"precision={precision!r} must be 'double' or 'mpmath'")
+    if precision == "mpmath" and (not isinstance(dps, (int, np.integer)) or dps < 16):
+        raise ValueError(f"dps={dps!r} must be an integer >= 16 (decimal digits for mpmath)")
+    w = as_float_array("frequencies", w, minimum=0.0)
+    order = np.argsort(w, kind="stable")
+    ws = w[order]
+    w_max = float(ws[-1]) if ws[-1] > 0 else 1.0
+    br, tab = _trace(r, w_max, rtol=rtol)
+    form = _form(r)
+    qi, mode, x, slope, conv, res = K.solve_queries(ws, br.nodes_x, br.nodes_w, br.nodes_s,
+                                                    br.node_start, r, form, tab, rtol,
+                                                    NEWTON_TOL, MAX_ITER)
+    query = order[qi]
+    if form == K.FORM_NU0:
+        query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,
+                                                           conv, res)
+    wq = w[query]
+    if precision == "mpmath":
+        for i in range(x.size):
+            if x[i] > 0.0:  # a root at k = 0 is exact already (cutoff or omega = 0)
+                x[i], slope[i], conv[i], res[i] = _mp_polish(x[i], wq[i], r, int(dps))
+    if strict and not conv.all():
+        i = int(np.flatnonzero(~conv)[0])
+        raise TracerError(f"root of L(0,{mode[i] + 1}) did not converge at omega a/c_s = "
+                          f"{wq[i]:.12g}, k a = {x[i]:.12g} (pass strict=False to keep it flagged)")
+    # one root per (query, branch interval) by construction; order by query, then k
+    idx = np.lexsort((x, query))
+    return Roots(query[idx], mode[idx] + 1, x[idx], wq[idx], slope[idx], conv[idx], res[idx],
+                 br.cutoffs)

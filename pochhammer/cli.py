@@ -1,0 +1,153 @@
+"""Command line: ``pochhammer curves``, ``pochhammer bench tracer``.
+
+Bad input prints one line naming the parameter and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+__all__ = ["main"]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2, no usage dump
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _float_list(text: str) -> list[float]:
+    try:
+        return [float(t) for t in text.split(",") if t.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a comma-separated list of numbers")
+
+
+def _add_rod_options(p: argparse.ArgumentParser) -> None:
+    from . import PAPER_ROD
+    g = p.add_argument_group("rod (SI units; defaults: the study's steel rod)")
+    g.add_argument("--radius", type=float, default=PAPER_ROD.radius, help="radius a, m (default %(default)s)")
+    g.add_argument("--density", type=float, default=PAPER_ROD.density, help="density, kg/m^3 (default %(default)s)")
+    g.add_argument("--youngs-modulus", type=float, default=PAPER_ROD.youngs_modulus,
+                   help="Young's modulus, Pa (default %(default)s)")
+    g.add_argument("--poisson-ratio", type=float, default=PAPER_ROD.poisson_ratio,
+                   help="Poisson ratio, -1 < nu < 0.5 (default %(default)s)")
+
+
+def _rod(args):
+    from . import Rod
+    return Rod(radius=args.radius, density=args.density, youngs_modulus=args.youngs_modulus,
+               poisson_ratio=args.poisson_ratio)
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="pochhammer", description="Guided longitudinal waves in elastic rods.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    c = sub.add_parser("curves", help="dispersion curves of the L(0,n) modes of a rod",
+                       description="Trace every L(0,n) branch at the given frequencies and "
+                                   "print a summary; write CSV, JSON and a plot on request.")
+    _add_rod_options(c)
+    g = c.add_argument_group("frequencies (Hz)")
+    g.add_argument("--fmin", type=float, default=0.0, help="lowest frequency, Hz (default %(default)s)")
+    g.add_argument("--fmax", type=float, default=300e3, help="highest frequency, Hz (default %(default)s)")
+    g.add_argument("--points", type=int, default=301, help="number of frequencies from fmin to fmax (default %(default)s)")
+    g.add_argument("--frequencies", type=_float_list, default=None, metavar="F1,F2,...",
+                   help="explicit frequencies, Hz (overrides fmin/fmax/points)")
+    n = c.add_argument_group("numerics")
+    n.add_argument("--rtol", type=float, default=None, help="relative tolerance on k (default 1e-12)")
+    n.add_argument("--precision", choices=("double", "mpmath"), default="double",
+                   help="polish every root with mpmath (slow) or not (default %(default)s)")
+    n.add_argument("--dps", type=int, default=30, help="mpmath decimal digits (default %(default)s)")
+    o = c.add_argument_group("output")
+    o.add_argument("--csv", metavar="FILE", help="write one row per root")
+    o.add_argument("--json", metavar="FILE", help="write the curves as JSON")
+    o.add_argument("--plot", metavar="FILE.png", help="save phase and group velocity plots")
+    c.set_defaults(func=_cmd_curves)
+
+    b = sub.add_parser("bench", help="benchmarks (tables printed to the terminal)",
+                       description="What accuracy costs: error against a high-precision "
+                                   "reference versus warm time.")
+    b.add_argument("target", choices=("tracer",), help="what to benchmark")
+    b.add_argument("--json", metavar="FILE", help="write the table as JSON")
+    b.add_argument("--plot", metavar="FILE.png", default="bench_tracer.png",
+                   help="error-versus-time plot (default %(default)s)")
+    b.add_argument("--repeats", type=int, default=5, help="timed runs per row; the median is quoted (default %(default)s)")
+    b.add_argument("--quick", action="store_true", help="fewer rows and a cheaper reference (smoke test)")
+    b.set_defaults(func=_cmd_bench)
+    return parser
+
+
+def _frequencies(args) -> np.ndarray:
+    if args.frequencies is not None:
+        if not args.frequencies:
+            raise ValueError("--frequencies must list at least one frequency")
+        return np.asarray(args.frequencies, dtype=float)
+    if args.points < 1:
+        raise ValueError(f"--points={args.points} must be >= 1")
+    if not (0.0 <= args.fmin <= args.fmax):
+        raise ValueError(f"--fmin={args.fmin} and --fmax={args.fmax} must satisfy 0 <= fmin <= fmax")
+    return np.linspace(args.fmin, args.fmax, args.points)
+
+
+def _cmd_curves(args) -> int:
+    from . import RTOL, dispersion
+
+    rod = _rod(args)
+    f = _frequencies(args)
+    curves = dispersion(rod, f, rtol=RTOL if args.rtol is None else args.rtol,
+                        precision=args.precision, dps=args.dps)
+    print(f"rod: a = {rod.radius:g} m, rho = {rod.density:g} kg/m^3, E = {rod.youngs_modulus:g} Pa, "
+          f"nu = {rod.poisson_ratio:g}")
+    print(f"speeds (m/s): c_p = {rod.c_p:.2f}, c_s = {rod.c_s:.2f}, c_0 = {rod.c_bar:.2f}, "
+          f"c_R = {rod.c_rayleigh:.2f}")
+    print(f"{f.size} frequencies from {f.min() / 1e3:g} to {f.max() / 1e3:g} kHz")
+    print(f"{'mode':8} {'cutoff_khz':>11} {'roots':>6} {'v_phase_min':>12} {'v_group_min':>12} {'v_group_max':>12}")
+    for br in curves.branches:
+        vp = br.phase_velocity[np.isfinite(br.phase_velocity)]
+        print(f"{br.label:8} {br.cutoff_hz / 1e3:11.3f} {br.wavenumber.size:6d} "
+              f"{vp.min() if vp.size else float('nan'):12.2f} {br.group_velocity.min():12.2f} "
+              f"{br.group_velocity.max():12.2f}")
+    if args.csv:
+        print(f"wrote {curves.to_csv(args.csv)}")
+    if args.json:
+        print(f"wrote {curves.to_json(args.json)}")
+    if args.plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        curves.plot()
+        plt.gcf().suptitle(f"L(0,n) of a rod, a = {rod.radius * 1e3:g} mm, nu = {rod.poisson_ratio:g}")
+        plt.tight_layout()
+        plt.savefig(args.plot, dpi=120)
+        plt.close("all")
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _cmd_bench(args) -> int:
+    from .bench import run_tracer_benchmark
+    if args.repeats < 1:
+        raise ValueError(f"--repeats={args.repeats} must be >= 1")
+    run_tracer_benchmark(json_path=args.json, plot_path=args.plot, repeats=args.repeats,
+                         quick=args.quick)
+    return 0
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``pochhammer`` command."""
+    parser = _build_parser()
+    args = parser.parse_args(argv)
+    from ._tracer import TracerError
+    try:
+        return args.func(args)
+    except (ValueError, TypeError, TracerError, OSError) as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        print(f"pochhammer {args.command}: error: {msg}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
