@@ -8,12 +8,29 @@ import math
 
 import mpmath
 import numpy as np
-
-from pochhammer._determinant import scaled_determinant
+from scipy import special
 
 #: Grid points of the bracketing scans. Roots closer together than the grid spacing
 #: (w_max * 1.6 / SCAN_POINTS) would be missed by the oracle, never invented by it.
-SCAN_POINTS = 200_000
+SCAN_POINTS = 100_000
+
+
+def _f01(z):
+    """J0(s), J1(s)/s for z = s^2 >= 0; e^-s I0(s), e^-s I1(s)/s for z = -s^2 < 0."""
+    s = np.sqrt(np.abs(z))
+    ss = np.where(s == 0, 1.0, s)
+    f0 = np.where(z < 0, special.i0e(s), special.j0(s))
+    f1 = np.where(s == 0, 0.5, np.where(z < 0, special.i1e(ss), special.j1(ss)) / ss)
+    return f0, f1
+
+
+def scan_determinant(x, w, r):
+    """Eq. (1) divided by beta a, written out again here (not the package's algebra)."""
+    A = r * w * w - x * x
+    B = w * w - x * x
+    (f0a, f1a), (f0b, f1b) = _f01(A), _f01(B)
+    return (2 * A * (B + x * x) * f1a * f1b - (B - x * x) ** 2 * f0a * f1b
+            - 4 * x * x * A * f1a * f0b)
 
 
 def r_of(nu):
@@ -23,41 +40,59 @@ def r_of(nu):
 def scan_k_brackets(r, w, points=SCAN_POINTS):
     """Brackets [lo, hi] in x = k a of every sign change of D(x, w) at fixed w."""
     x = np.linspace(1e-9, 1.6 * w + 1.0, points)
-    d = np.sign(scaled_determinant(x, np.full_like(x, w), r)[0])
+    d = np.sign(scan_determinant(x, np.full_like(x, w), r))
     i = np.flatnonzero(d[:-1] * d[1:] < 0)
     return x[i], x[i + 1]
 
 
 def count_w_below(r, x, w, points=SCAN_POINTS):
-    """How many roots D(x, w') = 0 lie in 0 < w' < w at fixed x (a rank at fixed k)."""
-    ww = np.linspace(1e-9, w, points)
-    d = np.sign(scaled_determinant(np.full_like(ww, x), ww, r)[0])
+    """How many roots D(x, w') = 0 lie in 0 < w' < w at fixed x (a rank at fixed k).
+
+    D vanishes identically at w' = 0 (the static line), so the scan starts at 1e-3 x,
+    far below L(0,1), which is near w' = (c_0/c_s) x >= x at small x.
+    """
+    ww = np.linspace(1e-3 * x, w, points)
+    d = np.sign(scan_determinant(np.full_like(ww, x), ww, r))
     return int(np.sum(d[:-1] * d[1:] < 0))
 
 
-def eq1_complex(x, w, r, dps=40):
-    """Eq. (1) of SPEC section 2, times a^4, in complex mpmath exactly as printed."""
-    with mpmath.workdps(dps):
-        x, w, r = mpmath.mpf(x), mpmath.mpf(w), mpmath.mpf(r)
-        p = mpmath.sqrt(mpmath.mpc(r * w * w - x * x))
-        q = mpmath.sqrt(mpmath.mpc(w * w - x * x))
-        j0, j1 = (lambda z: mpmath.besselj(0, z)), (lambda z: mpmath.besselj(1, z))
-        val = (2 * p * (q * q + x * x) * j1(p) * j1(q) - (q * q - x * x) ** 2 * j0(p) * j1(q)
-               - 4 * x * x * p * q * j1(p) * j0(q))
-        return val, p, q
+def eq1_complex(x, w, r, dps=None):
+    """Eq. (1) of SPEC section 2, times a^4, in complex mpmath exactly as printed.
+
+    Works at the caller's precision (so mpmath.diff can raise it); with ``dps`` given,
+    at that many digits.
+    """
+    if dps is not None:
+        with mpmath.workdps(dps):
+            return eq1_complex(x, w, r)
+    x, w, r = mpmath.mpf(x), mpmath.mpf(w), mpmath.mpf(r)
+    p = mpmath.sqrt(mpmath.mpc(r * w * w - x * x))
+    q = mpmath.sqrt(mpmath.mpc(w * w - x * x))
+    j0, j1 = (lambda z: mpmath.besselj(0, z)), (lambda z: mpmath.besselj(1, z))
+    val = (2 * p * (q * q + x * x) * j1(p) * j1(q) - (q * q - x * x) ** 2 * j0(p) * j1(q)
+           - 4 * x * x * p * q * j1(p) * j0(q))
+    return val, p, q
+
+
+def _real_eq1(x, w, r):
+    """Eq. (1) divided by beta a: real for real (x, w) (Eq. (1) itself is imaginary where
+    beta^2 < 0)."""
+    val, _, q = eq1_complex(x, w, r)
+    return (val / q).real
 
 
 def root_mp(x0, w, r, dps=40):
     """Root in x of Eq. (1) at fixed w by mpmath.findroot (secant), from x0."""
     with mpmath.workdps(dps):
-        f = lambda x: eq1_complex(x, w, r, dps)[0].real  # noqa: E731  (real for real x, w)
+        f = lambda x: _real_eq1(x, w, r)  # noqa: E731
         return mpmath.findroot(f, mpmath.mpf(x0), tol=mpmath.mpf(10) ** (-dps + 5))
 
 
 def group_mp(x, w, r, dps=40):
     """dw/dx on the curve through (x, w) by implicit differentiation of Eq. (1) in mpmath."""
     with mpmath.workdps(dps):
-        f = lambda xx, ww: eq1_complex(xx, ww, r, dps)[0].real  # noqa: E731
+        f = lambda xx, ww: _real_eq1(xx, ww, r)  # noqa: E731
+        x, w = mpmath.mpf(x), mpmath.mpf(w)
         fx = mpmath.diff(lambda t: f(t, w), x)
         fw = mpmath.diff(lambda t: f(x, t), w)
         return -fx / fw
