@@ -19,7 +19,7 @@ from ._determinant import combine
 from ._validation import as_float_array, require_positive
 
 __all__ = ["TracerError", "RTOL", "NEWTON_TOL", "PREDICTOR_TOL", "GAP_FRACTION",
-           "MAX_STEP", "MIN_STEP", "INCLUDE_FACTOR", "MPMATH_MAX_SHIFT", "Roots",
+           "MAX_STEP", "MIN_STEP", "INCLUDE_FACTOR", "MPMATH_MAX_SHIFT", "NU_ZERO_TOL", "Roots",
            "cutoffs_dimensionless", "solve_roots"]
 
 #: Default relative tolerance on the wavenumber k of every returned root.
@@ -39,6 +39,11 @@ MIN_STEP = 1e-13
 #: backward-wave branch whose cutoff is above the highest frequency asked for, but whose
 #: zero-group-velocity minimum is below it, is not missed.
 INCLUDE_FACTOR = 1.25
+#: For |nu| below this the exact nu = 0 factorisation is traced instead. Near nu = 0 the
+#: plane-wave line omega = c_p k crosses the other branches with gaps of order nu; below
+#: about 3e-14 they cannot be told apart in double precision, while the roots of the
+#: nu = 0 form differ from the true ones by O(nu) relative, far below RTOL.
+NU_ZERO_TOL = 1e-12
 #: Iteration cap of every Newton iteration.
 MAX_ITER = 60
 #: mpmath polish: a root that moves by more than this relative amount is not trusted
@@ -118,6 +123,10 @@ def _trace(r: float, w_max: float, *, rtol: float):
         slope_start[0] = math.sqrt(2.0 * (1.0 + nu))  # c_0/c_s: L(0,1) leaves the origin at c_0
     # L(0,1) phase speed stays above ~0.8 c_s * (c_R/c_s) >= 0.7 c_s, so every branch has
     # left [0, w_drop] well before x_cap.
+    if w_start.size == 0:  # nu = 0 below the first cutoff: only the plane-wave line
+        empty = np.empty(0)
+        return _Branches(r, w_max, empty, empty, empty, np.zeros(1, dtype=np.int64),
+                         np.concatenate([[0.0], cut])), bessel_table(1.0)
     w_drop = w_max * (1.0 + 1e-12) + 1e-12
     x_cap = 2.0 * w_inc / 0.7 + 2.0
     tab = bessel_table(1.5 * max(x_cap, w_inc) + 4.0)
@@ -243,6 +252,8 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     if precision == "mpmath" and (not isinstance(dps, (int, np.integer)) or dps < 16):
         raise ValueError(f"dps={dps!r} must be an integer >= 16 (decimal digits for mpmath)")
     w = as_float_array("frequencies", w, minimum=0.0)
+    if abs((1.0 - 2.0 * r) / (2.0 * (1.0 - r))) < NU_ZERO_TOL:
+        r = 0.5
     order = np.argsort(w, kind="stable")
     ws = w[order]
     w_max = float(ws[-1]) if ws[-1] > 0 else 1.0

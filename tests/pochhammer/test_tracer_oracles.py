@@ -259,3 +259,16 @@ def test_mpmath_polish_agrees_with_independent_mpmath_root():
     for k in hi.wavenumber:
         ref = float(root_mp(k * rod.radius * (1 + 1e-7), w, r, dps=35)) / rod.radius
         assert k == pytest.approx(ref, rel=4e-16)
+
+
+@pytest.mark.parametrize("nu", [1e-15, 3e-14, -1e-13, 1e-11])
+def test_tiny_poisson_ratio_is_traced_and_close_to_nu_zero(nu):
+    """Near nu = 0 the plane-wave line crosses the branches with gaps ~ nu (see
+    NU_ZERO_TOL); the tracer must neither fail nor lose roots there."""
+    ws = np.linspace(0.05, 20.0, 30)
+    tiny = solve_roots(r_of(nu), ws)
+    zero = solve_roots(r_of(0.0), ws)
+    assert tiny.x.size == zero.x.size
+    np.testing.assert_array_equal(tiny.mode, zero.mode)
+    np.testing.assert_allclose(tiny.x, zero.x, rtol=1e-6)  # O(nu) apart, or closer
+    _check_complete(nu, ws[::6])

@@ -1,0 +1,54 @@
+"""The command line as a user meets it (run as a subprocess)."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "pochhammer", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=600)
+
+
+@pytest.mark.parametrize("args,name", [
+    (["curves", "--radius", "-1"], "radius"),
+    (["curves", "--poisson-ratio", "0.7"], "poisson_ratio"),
+    (["curves", "--points", "0"], "--points"),
+    (["curves", "--fmin", "5", "--fmax", "1"], "--fmin"),
+    (["curves", "--frequencies", "1e3,-2"], "frequencies"),
+    (["curves", "--frequencies", "abc"], "--frequencies"),
+    (["curves", "--rtol", "0"], "rtol"),
+    (["curves", "--density", "nan"], "density"),
+    (["nonsense"], "invalid choice"),
+    ([], "required"),
+])
+def test_bad_input_is_one_line_and_status_2(args, name):
+    p = run(*args)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0], p.stderr
+    assert "Traceback" not in p.stderr
+
+
+def test_curves_writes_csv_json_and_plot(tmp_path):
+    p = run("curves", "--fmax", "600e3", "--points", "31", "--csv", "c.csv", "--json", "c.json",
+            "--plot", "c.png", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert "L(0,1)" in p.stdout and "L(0,2)" in p.stdout
+    with (tmp_path / "c.csv").open() as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == ["frequency_hz", "mode", "wavenumber_rad_m", "phase_velocity_m_s",
+                       "group_velocity_m_s"]
+    assert len(rows) > 31
+    assert json.loads((tmp_path / "c.json").read_text())["branches"][0]["mode"] == "L(0,1)"
+    assert (tmp_path / "c.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_explicit_frequencies_and_help():
+    p = run("curves", "--frequencies", "50e3,100e3,150e3")
+    assert p.returncode == 0 and "3 frequencies" in p.stdout
+    h = run("curves", "--help")
+    assert h.returncode == 0 and "--youngs-modulus" in h.stdout and "--plot" in h.stdout
