@@ -29,7 +29,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import special
 
-__all__ = ["combine", "combine_nu0", "bessel_set_numpy", "determinant", "scaled_determinant"]
+__all__ = ["combine", "combine_nu0", "bessel_set_numpy", "determinant", "scaled_determinant",
+           "scaled_value"]
 
 
 def combine(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b):
@@ -84,10 +85,11 @@ def combine_nu0(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b):
     return D, D_x, D_w
 
 
-def bessel_set_numpy(z):
+def bessel_set_numpy(z, *, with_f2: bool = True):
     """Return ``(f0, f1, f2, s_mod)`` for real ``z`` (any shape), exponentially scaled.
 
-    ``s_mod`` is the exponent removed: ``sqrt(-z)`` where ``z < 0``, else 0.
+    ``s_mod`` is the exponent removed: ``sqrt(-z)`` where ``z < 0``, else 0. ``f2`` (only
+    needed for derivatives, and the slowest to evaluate) is None unless ``with_f2``.
     """
     z = np.asarray(z, dtype=float)
     s = np.sqrt(np.abs(z))
@@ -97,12 +99,13 @@ def bessel_set_numpy(z):
     with np.errstate(invalid="ignore", divide="ignore"):
         f0 = np.where(neg, special.i0e(s), special.j0(s))
         f1 = np.where(neg, special.i1e(ss), special.j1(ss)) / ss
-        f2 = np.where(neg, special.ive(2, ss), special.jv(2, ss)) / (ss * ss)
+        f2 = np.where(neg, special.ive(2, ss), special.jv(2, ss)) / (ss * ss) if with_f2 else None
     # Taylor series of the entire functions about z = 0 (relative error < 1e-18 here);
     # the scale factor exp(-s) is applied to them too so the set stays consistent.
     sc = np.exp(-np.where(neg, s, 0.0))
     f1 = np.where(small, (0.5 - z / 16.0 + z * z / 384.0) * sc, f1)
-    f2 = np.where(small, (0.125 - z / 96.0 + z * z / 3072.0) * sc, f2)
+    if with_f2:
+        f2 = np.where(small, (0.125 - z / 96.0 + z * z / 3072.0) * sc, f2)
     return f0, f1, f2, np.where(neg, s, 0.0)
 
 
@@ -141,7 +144,16 @@ def determinant(rod, k, omega):
         speed c_s or c_p, and it stays finite for every real input.
     """
     a = rod.radius
-    D, _, _, _ = scaled_determinant(np.asarray(k, dtype=float) * a,
-                                    np.asarray(omega, dtype=float) * a / rod.c_s,
-                                    rod.speed_ratio_squared)
-    return D
+    return scaled_value(np.asarray(k, dtype=float) * a, np.asarray(omega, dtype=float) * a / rod.c_s,
+                        rod.speed_ratio_squared)
+
+
+def scaled_value(x, w, r):
+    """The scaled dimensionless determinant alone (no partials, so no J2/I2 needed)."""
+    x, w = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(w, dtype=float))
+    X = x * x
+    A = r * w * w - X
+    B = w * w - X
+    f0a, f1a, _, _ = bessel_set_numpy(A, with_f2=False)
+    f0b, f1b, _, _ = bessel_set_numpy(B, with_f2=False)
+    return 2.0 * A * (B + X) * f1a * f1b - (B - X) ** 2 * f0a * f1b - 4.0 * X * A * f1a * f0b
