@@ -1,4 +1,4 @@
-"""Command line: ``pochhammer curves``, ``pochhammer bench tracer``.
+"""Command line: ``pochhammer curves``, ``simulate``, ``bench tracer|dem``.
 
 Bad input prints one line naming the parameter and exits with status 2.
 """
@@ -67,10 +67,28 @@ def _build_parser() -> argparse.ArgumentParser:
     o.add_argument("--plot", metavar="FILE.png", help="save phase and group velocity plots")
     c.set_defaults(func=_cmd_curves)
 
+    s = sub.add_parser("simulate", help="one DEM run of the study's particle row",
+                       description="Simulate the study's row (tone burst on the first particle, "
+                                   "sensor on the last) and write the far-end signals.")
+    _add_rod_options(s)
+    s.add_argument("--length", type=float, default=1.0, help="rod length, m (default %(default)s)")
+    s.add_argument("--spacing", type=float, default=1.03,
+                   help="centre spacing as a multiple of R (default %(default)s)")
+    s.add_argument("--frequency", type=float, default=100e3, help="burst centre frequency, Hz (default %(default)s)")
+    s.add_argument("--stiffness", choices=("published", "calibrated"), default="calibrated",
+                   help="contact stiffness: the study's published E_c, or K_n calibrated by a "
+                        "simulated tensile test to E (default %(default)s)")
+    s.add_argument("--dt", type=float, default=None, help="time step, s (default: half the stability limit)")
+    s.add_argument("--duration", type=float, default=1.5e-3, help="simulated time, s (default %(default)s)")
+    s.add_argument("--amplitude", type=float, default=1.0, help="burst force amplitude, N (default %(default)s)")
+    s.add_argument("--csv", metavar="FILE", help="far-end time_s,displacement_m,velocity_m_s")
+    s.add_argument("--plot", metavar="FILE.png", help="plot of the far-end velocity")
+    s.set_defaults(func=_cmd_simulate)
+
     b = sub.add_parser("bench", help="benchmarks (tables printed to the terminal)",
                        description="What accuracy costs: error against a high-precision "
                                    "reference versus warm time.")
-    b.add_argument("target", choices=("tracer",), help="what to benchmark")
+    b.add_argument("target", choices=("tracer", "dem"), help="what to benchmark")
     b.add_argument("--json", metavar="FILE", help="write the table as JSON")
     b.add_argument("--plot", metavar="FILE.png", default="bench_tracer.png",
                    help="error-versus-time plot (default %(default)s)")
@@ -127,10 +145,54 @@ def _cmd_curves(args) -> int:
     return 0
 
 
+def _cmd_simulate(args) -> int:
+    import dem
+    from pochhammer._validation import require_finite, require_positive
+
+    rod = _rod(args)
+    require_positive("--frequency", args.frequency)
+    require_finite("--amplitude", args.amplitude)
+    if args.stiffness == "published":
+        if args.spacing not in dem.PUBLISHED_CONTACT_MODULUS:
+            raise ValueError(f"--spacing={args.spacing} has no published contact parameter; "
+                             f"the study gives {sorted(dem.PUBLISHED_CONTACT_MODULUS)}")
+        kn = dem.PUBLISHED_CONTACT_MODULUS[args.spacing] * rod.radius
+    else:
+        kn = dem.calibrate(rod, args.spacing, length=args.length).contact_stiffness
+    scene = dem.study_row(rod, args.spacing, contact_stiffness=kn, length=args.length)
+    dt = dem.resolve_dt(scene, args.dt)
+    scene = scene.with_(excitations=(dem.tone_burst_force(0, args.frequency, dt,
+                                                          amplitude=args.amplitude),))
+    res = dem.simulate(scene, duration=args.duration, dt=dt)
+    print(scene.describe())
+    print(f"dt = {res.dt:.4g} s ({res.steps} steps, stability limit "
+          f"{dem.critical_timestep(scene):.4g} s), K_n = {kn:.6g} N/m, kernel time {res.elapsed_s * 1e3:.1f} ms")
+    v = res.signal(1)
+    print(f"far-end velocity: peak |v| = {np.abs(v).max():.4g} m/s at t = {res.times[np.argmax(np.abs(v))] * 1e3:.4f} ms")
+    if args.csv:
+        res.to_csv(args.csv, header=["time_s", "displacement_m", "velocity_m_s"])
+        print(f"wrote {args.csv}")
+    if args.plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        res.plot(index=1)
+        plt.title(f"far end, d = {args.spacing}R, f = {args.frequency / 1e3:g} kHz, {args.stiffness} K_n")
+        plt.tight_layout()
+        plt.savefig(args.plot, dpi=120)
+        plt.close("all")
+        print(f"wrote {args.plot}")
+    return 0
+
+
 def _cmd_bench(args) -> int:
-    from .bench import run_tracer_benchmark
     if args.repeats < 1:
         raise ValueError(f"--repeats={args.repeats} must be >= 1")
+    if args.target == "dem":
+        from dem.bench import run_dem_benchmark
+        run_dem_benchmark(json_path=args.json, repeats=args.repeats, quick=args.quick)
+        return 0
+    from .bench import run_tracer_benchmark
     run_tracer_benchmark(json_path=args.json, plot_path=args.plot, repeats=args.repeats,
                          quick=args.quick)
     return 0
@@ -143,7 +205,7 @@ def main(argv=None) -> int:
     from ._tracer import TracerError
     try:
         return args.func(args)
-    except (ValueError, TypeError, TracerError, OSError) as exc:
+    except (ValueError, TypeError, TracerError, OSError, RuntimeError) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         print(f"pochhammer {args.command}: error: {msg}", file=sys.stderr)
         return 2

@@ -1,6 +1,5 @@
-"""signals: tone bursts, envelopes, peak-to-peak velocity, PCC and RSS (not implemented yet).
+"""signals: tone bursts (envelopes, peak-to-peak velocity, PCC and RSS are to come)."""
 
-Importing it works so that the package layout is complete; it exposes nothing yet.
-"""
+from ._bursts import DEFAULT_CYCLES, tone_burst
 
-__all__: list[str] = []
+__all__ = ["tone_burst", "DEFAULT_CYCLES"]

@@ -52,3 +52,29 @@ def test_explicit_frequencies_and_help():
     assert p.returncode == 0 and "3 frequencies" in p.stdout
     h = run("curves", "--help")
     assert h.returncode == 0 and "--youngs-modulus" in h.stdout and "--plot" in h.stdout
+
+
+def test_simulate_writes_the_far_end_signal(tmp_path):
+    p = run("simulate", "--spacing", "1.15", "--stiffness", "published", "--duration", "3e-4",
+            "--csv", "s.csv", "--plot", "s.png", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert "axial-linear" in p.stdout
+    with (tmp_path / "s.csv").open() as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == ["time_s", "displacement_m", "velocity_m_s"]
+    assert float(rows[1][0]) == 0.0 and len(rows) > 100
+    assert (tmp_path / "s.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize("args,name", [
+    (["simulate", "--spacing", "1.1", "--stiffness", "published"], "--spacing"),
+    (["simulate", "--dt", "1e-5"], "dt"),
+    (["simulate", "--spacing", "2.5"], "spacing_over_radius"),
+    (["simulate", "--frequency", "0"], "--frequency"),
+    (["simulate", "--duration", "-1"], "duration"),
+])
+def test_simulate_bad_input_is_one_line_and_status_2(args, name):
+    p = run(*args)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0], p.stderr

@@ -1,0 +1,251 @@
+"""Compiled steppers (Numba). Kernels never raise: they return a status code.
+
+Both integrate with velocity Verlet (kick-drift-kick) at a fixed step; the external force
+is sampled at the step times. Sensor codes: 0 displacement, 1 velocity, 2 acceleration,
+3 contact force (sum of contact forces on the particle); direction 0 axial, 1 lateral.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+STATUS_OK = 0
+STATUS_NONFINITE = 1  # a state variable became inf or NaN
+
+SENSOR_CODES = {"displacement": 0, "velocity": 1, "acceleration": 2, "contact_force": 3}
+
+
+@numba.njit(cache=True, nogil=True)
+def _axial_forces(u, pi, pj, kn, offset, fc):
+    fc[:] = 0.0
+    for c in range(pi.shape[0]):
+        i = pi[c]
+        j = pj[c]
+        # compression positive: F = K_n (overlap - u_int), overlap = overlap_0 - (u_j - u_i)
+        F = offset[c] - kn[c] * (u[j] - u[i])
+        fc[i] -= F
+        fc[j] += F
+
+
+@numba.njit(cache=True, nogil=True)
+def axial_linear(inv_m, pi, pj, kn, offset, exc_p, fext, dt, steps, every, sens_p, sens_q, out):
+    """1-D chain of linear normal springs. ``offset`` = K_n (overlap_0 - u_int) per contact.
+
+    fext has shape (steps + 1, n_exc): the force on particle exc_p[e] at t_n = n dt.
+    out has shape (steps // every + 1, n_sens) and receives the sensors every ``every``
+    steps. Returns the status.
+    """
+    n = inv_m.shape[0]
+    u = np.zeros(n)
+    v = np.zeros(n)
+    a = np.empty(n)
+    fc = np.empty(n)
+    _axial_forces(u, pi, pj, kn, offset, fc)
+    for i in range(n):
+        a[i] = fc[i] * inv_m[i]
+    for e in range(exc_p.shape[0]):
+        a[exc_p[e]] += fext[0, e] * inv_m[exc_p[e]]
+    _record_axial(u, v, a, fc, sens_p, sens_q, out, 0)
+    half = 0.5 * dt
+    for s in range(1, steps + 1):
+        for i in range(n):
+            v[i] += half * a[i]
+            u[i] += dt * v[i]
+        _axial_forces(u, pi, pj, kn, offset, fc)
+        for i in range(n):
+            a[i] = fc[i] * inv_m[i]
+        for e in range(exc_p.shape[0]):
+            a[exc_p[e]] += fext[s, e] * inv_m[exc_p[e]]
+        for i in range(n):
+            v[i] += half * a[i]
+        if s % every == 0:
+            _record_axial(u, v, a, fc, sens_p, sens_q, out, s // every)
+    for i in range(n):
+        if not (math.isfinite(u[i]) and math.isfinite(v[i])):
+            return STATUS_NONFINITE
+    return STATUS_OK
+
+
+@numba.njit(cache=True, nogil=True)
+def _record_axial(u, v, a, fc, sens_p, sens_q, out, row):
+    for k in range(sens_p.shape[0]):
+        i = sens_p[k]
+        q = sens_q[k]
+        if q == 0:
+            out[row, k] = u[i]
+        elif q == 1:
+            out[row, k] = v[i]
+        elif q == 2:
+            out[row, k] = a[i]
+        else:
+            out[row, k] = fc[i]
+
+
+@numba.njit(cache=True)
+def _planar_forces(d0, off0, ux, uy, th, dux, duy, dth, radii, pi, pj, kn, ks, fs, bonded,
+                   flags, params, fx, fy, tq, cx, cy):
+    """Contact forces of the planar kernel; updates shear forces and bonds in place.
+
+    flags: [shear, limits, friction]; params: [cohesion C, tensile T, friction mu].
+    dux, duy, dth: the displacement increments of this step (incremental shear).
+    d0: built centre distance per contact; off0 = overlap_0 - u_int per contact.
+    """
+    shear, limits, friction = flags[0], flags[1], flags[2]
+    C, T, mu = params[0], params[1], params[2]
+    fx[:] = 0.0
+    fy[:] = 0.0
+    tq[:] = 0.0
+    for c in range(pi.shape[0]):
+        i = pi[c]
+        j = pj[c]
+        du = ux[j] - ux[i]
+        dy = uy[j] - uy[i]
+        dx = d0[c] + du
+        L = math.sqrt(dx * dx + dy * dy)
+        # elongation L - d0 without cancellation (displacements are tiny against d0)
+        elong = (2.0 * d0[c] * du + du * du + dy * dy) / (L + d0[c])
+        nx = dx / L
+        ny = dy / L
+        tx = -ny
+        ty = nx
+        Fn = kn[c] * (off0[c] - elong)
+        Fs = 0.0
+        if shear:
+            # relative tangential displacement of the contact point (j relative to i)
+            dt_rel = ((dux[j] - dux[i]) * tx + (duy[j] - duy[i]) * ty
+                      - radii[i] * dth[i] - radii[j] * dth[j])
+            fs[c] -= ks[c] * dt_rel
+            Fs = fs[c]
+        if limits and bonded[c]:
+            r2 = min(radii[i], radii[j]) ** 2
+            if Fn < -T * r2 or abs(Fs) > C * r2:
+                bonded[c] = False
+        if limits and not bonded[c]:
+            if Fn <= 0.0:  # an open unbonded contact carries nothing
+                Fn = 0.0
+                fs[c] = 0.0
+                Fs = 0.0
+            elif friction:
+                lim = mu * Fn
+                if abs(Fs) > lim:
+                    fs[c] = lim if Fs > 0 else -lim
+                    Fs = fs[c]
+            else:
+                fs[c] = 0.0
+                Fs = 0.0
+        # Fn > 0 pushes j along +n; the shear force Fs acts on j along +t
+        fjx = Fn * nx + Fs * tx
+        fjy = Fn * ny + Fs * ty
+        fx[j] += fjx
+        fy[j] += fjy
+        fx[i] -= fjx
+        fy[i] -= fjy
+        tq[i] -= radii[i] * Fs
+        tq[j] -= radii[j] * Fs
+    cx[:] = fx
+    cy[:] = fy
+
+
+@numba.njit(cache=True)
+def planar_general(d0, off0, radii, mass, pi, pj, kn, ks, flags, params, alpha, lam, grav,
+                   fixed, vfix, vprof, exc_p, exc_dir, fext, dt, steps, every, sens_p, sens_q,
+                   sens_dir, out, state_out):
+    """Planar chain: axial x, lateral y and rotation per particle; effects by ``flags``.
+
+    alpha: mass-proportional damping (1/s); lam: local damping; grav: (g_axial, g_lateral).
+    fixed[i] != 0: particle i moves axially at vfix[i] * vprof[s] (vprof: one value per
+    step) and not laterally nor in rotation.
+    state_out (n, 3) receives the final (ux, uy, theta); returns the status.
+    """
+    n = radii.shape[0]
+    inertia = 0.4 * mass * radii * radii
+    ux = np.zeros(n)
+    uy = np.zeros(n)
+    th = np.zeros(n)
+    vx = np.zeros(n)
+    vy = np.zeros(n)
+    om = np.zeros(n)
+    ax = np.zeros(n)
+    ay = np.zeros(n)
+    al = np.zeros(n)
+    dux = np.zeros(n)
+    duy = np.zeros(n)
+    dth = np.zeros(n)
+    fx = np.empty(n)
+    fy = np.empty(n)
+    tq = np.empty(n)
+    cx = np.empty(n)
+    cy = np.empty(n)
+    fs = np.zeros(pi.shape[0])
+    bonded = np.ones(pi.shape[0], dtype=np.bool_)
+    half = 0.5 * dt
+    for s in range(0, steps + 1):
+        if s > 0:
+            for i in range(n):
+                vx[i] += half * ax[i]
+                vy[i] += half * ay[i]
+                om[i] += half * al[i]
+                if fixed[i]:
+                    vx[i] = vfix[i] * vprof[s]
+                    vy[i] = 0.0
+                    om[i] = 0.0
+                dux[i] = dt * vx[i]
+                duy[i] = dt * vy[i]
+                dth[i] = dt * om[i]
+                ux[i] += dux[i]
+                uy[i] += duy[i]
+                th[i] += dth[i]
+        _planar_forces(d0, off0, ux, uy, th, dux, duy, dth, radii, pi, pj, kn, ks, fs, bonded,
+                       flags, params, fx, fy, tq, cx, cy)
+        for e in range(exc_p.shape[0]):
+            if exc_dir[e] == 0:
+                fx[exc_p[e]] += fext[s, e]
+            else:
+                fy[exc_p[e]] += fext[s, e]
+        for i in range(n):
+            fx[i] += mass[i] * grav[0]
+            fy[i] += mass[i] * grav[1]
+            if alpha > 0.0:  # with the half-step velocity (explicit)
+                fx[i] -= alpha * mass[i] * vx[i]
+                fy[i] -= alpha * mass[i] * vy[i]
+                tq[i] -= alpha * inertia[i] * om[i]
+            if lam > 0.0:
+                fx[i] -= lam * abs(fx[i]) * np.sign(vx[i])
+                fy[i] -= lam * abs(fy[i]) * np.sign(vy[i])
+                tq[i] -= lam * abs(tq[i]) * np.sign(om[i])
+            ax[i] = fx[i] / mass[i]
+            ay[i] = fy[i] / mass[i]
+            al[i] = tq[i] / inertia[i]
+        if s > 0:
+            for i in range(n):
+                vx[i] += half * ax[i]
+                vy[i] += half * ay[i]
+                om[i] += half * al[i]
+                if fixed[i]:
+                    vx[i] = vfix[i] * vprof[s]
+                    vy[i] = 0.0
+                    om[i] = 0.0
+        if s % every == 0:
+            row = s // every
+            for k in range(sens_p.shape[0]):
+                i = sens_p[k]
+                q = sens_q[k]
+                lat = sens_dir[k] == 1
+                if q == 0:
+                    out[row, k] = uy[i] if lat else ux[i]
+                elif q == 1:
+                    out[row, k] = vy[i] if lat else vx[i]
+                elif q == 2:
+                    out[row, k] = ay[i] if lat else ax[i]
+                else:
+                    out[row, k] = cy[i] if lat else cx[i]
+    for i in range(n):
+        state_out[i, 0] = ux[i]
+        state_out[i, 1] = uy[i]
+        state_out[i, 2] = th[i]
+        if not (math.isfinite(ux[i]) and math.isfinite(uy[i]) and math.isfinite(vx[i])):
+            return STATUS_NONFINITE
+    return STATUS_OK

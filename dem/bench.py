@@ -1,0 +1,166 @@
+"""What accuracy costs in the DEM chain (``pochhammer bench dem``).
+
+- dt sweep: the study's row (d = 1.03R, published stiffness), a 100 kHz burst, the
+  far-end velocity over 1.5 ms against the exact modal solution; error and warm time for
+  dt from the study's 5e-8 s up to 0.95 of the stability limit, for direct integration.
+- the study's sweep (4 spacings x 11 frequencies x 1.5 ms at dt = 5e-8 s): direct
+  integration of all 44 runs, and the exact LTI path (one impulse response per spacing,
+  FFT convolution per frequency); cold (new process, empty Numba cache) and warm.
+- particle-steps per second for a chain of 1e5 particles.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from pochhammer import PAPER_ROD
+from pochhammer._progress import Progress
+
+from ._engine import critical_timestep, impulse_responses, linear_response, modal_response, simulate
+from ._scene import Particles, NearestNeighbours, NormalSpring, Scene, Sensor
+from ._effects import OverlapRemoval
+from ._study import PUBLISHED_CONTACT_MODULUS, STUDY_SPACINGS, study_row, tone_burst_force
+
+__all__ = ["run_dem_benchmark", "study_sweep"]
+
+STUDY_DT = 5e-8
+STUDY_DURATION = 1.5e-3
+STUDY_FREQUENCIES = tuple(np.arange(50e3, 150e3 + 1, 10e3))
+
+
+def _median(fn, repeats):
+    fn()
+    ts = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t)
+    return statistics.median(ts)
+
+
+def study_sweep(method: str = "convolution", *, dt: float = STUDY_DT,
+                duration: float = STUDY_DURATION, frequencies=STUDY_FREQUENCIES,
+                spacings=STUDY_SPACINGS):
+    """Far-end velocity of every (spacing, frequency) run: dict spacing -> (n_f, steps+1)."""
+    from signals import tone_burst
+
+    from concurrent.futures import ThreadPoolExecutor
+
+    steps = int(math.ceil(duration / dt - 1e-9))
+    forces = np.zeros((steps + 1, len(frequencies)))
+    for k, f in enumerate(frequencies):  # each burst only on its support
+        m = min(steps + 1, int(math.ceil(5 / f / dt)) + 2)
+        forces[:m, k] = tone_burst(np.arange(m) * dt, f)
+
+    def one(s):
+        n = study_row(PAPER_ROD, s, contact_stiffness=1.0).particles.count
+        scene = study_row(PAPER_ROD, s, contact_modulus=PUBLISHED_CONTACT_MODULUS[s],
+                          sensors=(Sensor(n - 1, "velocity"),))
+        if method == "direct":
+            return np.asarray([simulate(scene.with_(excitations=(tone_burst_force(0, f, dt),)),
+                                        duration=duration, dt=dt).signal(0) for f in frequencies])
+        # the kernels release the GIL, so the spacings run on both cores
+        _, h = impulse_responses(scene, 0, steps=steps, dt=dt, at_step_zero=False)
+        return linear_response(None, h, forces)[:, :, 0]
+
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        return dict(zip(spacings, pool.map(one, spacings)))
+
+
+def _dt_sweep(repeats, quick):
+    s = 1.03
+    scene = study_row(PAPER_ROD, s, contact_modulus=PUBLISHED_CONTACT_MODULUS[s])
+    n = scene.particles.count
+    scene = scene.with_(sensors=(Sensor(n - 1, "velocity"),))
+    limit = critical_timestep(scene)
+    f = 100e3
+    T = 5 / f
+    rows = []
+    fracs = [STUDY_DT / limit, 0.1, 0.3, 0.6, 0.95] if not quick else [0.1, 0.6]
+    from signals import tone_burst
+    x, wq = np.polynomial.legendre.leggauss(2000)
+    tq = 0.5 * T * (x + 1)
+    wgt = 0.5 * T * wq * tone_burst(tq, f)
+
+    def integrals(om):
+        om = np.atleast_1d(om)[None, :]
+        return ((wgt[:, None] * np.cos(om * tq[:, None])).sum(0), (wgt[:, None] * np.sin(om * tq[:, None])).sum(0),
+                wgt.sum(), (wgt * tq).sum())
+
+    for fr in fracs:
+        dt = fr * limit
+        sc = scene.with_(excitations=(tone_burst_force(0, f, dt),))
+        res = simulate(sc, duration=STUDY_DURATION, dt=dt)
+        after = res.times > 1.01 * T
+        _, v = modal_response(sc, 0, n - 1, res.times[after], integrals)
+        err = float(np.max(np.abs(res.signal(0)[after] - v)) / np.max(np.abs(v)))
+        t = _median(lambda: simulate(sc, duration=STUDY_DURATION, dt=dt), repeats)
+        rows.append(dict(dt_s=dt, dt_over_limit=fr, steps=res.steps, rel_error=err, warm_s=t))
+    return rows, limit
+
+
+def _cold_sweep_time():
+    code = ("import time;t=time.perf_counter();from dem.bench import study_sweep;"
+            "study_sweep('convolution');print(time.perf_counter()-t)")
+    with tempfile.TemporaryDirectory() as cache:
+        p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           env=dict(os.environ, NUMBA_CACHE_DIR=cache), check=True)
+    return float(p.stdout.strip().splitlines()[-1])
+
+
+def _particle_steps(n=100_000, steps=2000):
+    p = Particles(np.arange(n) * 1.0, np.full(n, 0.52), np.ones(n))
+    scene = Scene(p, NearestNeighbours(1.5), NormalSpring(stiffness=1.0), effects=(OverlapRemoval(),),
+                  sensors=(Sensor(n - 1),))
+    dt = 0.5 * critical_timestep(scene)
+    scene = scene.with_(excitations=(tone_burst_force(0, 0.05, dt),))
+    simulate(scene, duration=10 * dt, dt=dt)
+    t = time.perf_counter()
+    simulate(scene, duration=steps * dt, dt=dt)
+    return n * steps / (time.perf_counter() - t)
+
+
+def run_dem_benchmark(*, json_path=None, repeats: int = 5, quick: bool = False, stream=None) -> dict:
+    stream = stream if stream is not None else sys.stdout
+    with Progress(4, "dem benchmark") as prog:
+        rows, limit = _dt_sweep(max(1, min(repeats, 3)), quick)
+        prog.advance()
+        conv_warm = _median(lambda: study_sweep("convolution"), repeats)
+        prog.advance()
+        direct_warm = _median(lambda: study_sweep("direct"), 1) if not quick else math.nan
+        a = study_sweep("convolution")
+        b = study_sweep("direct", spacings=(1.03,), frequencies=(100e3,))
+        agree = float(np.max(np.abs(a[1.03][5] - b[1.03][0])) / np.max(np.abs(b[1.03][0])))
+        prog.advance()
+        cold = _cold_sweep_time()
+        pps = _particle_steps(steps=200 if quick else 2000)
+        prog.advance()
+    result = dict(dt_sweep=rows, stability_limit_s=limit,
+                  study_sweep={"runs": 4 * len(STUDY_FREQUENCIES), "cold_s": cold, "warm_s": conv_warm,
+                               "method": "impulse response + FFT convolution (exact for the integrator)",
+                               "direct_warm_s": direct_warm, "convolution_vs_direct_rel_diff": agree},
+                  particle_steps_per_s=pps, quick=quick)
+    print(f"stability limit (d = 1.03R, published E_c): {limit:.4g} s", file=stream)
+    print(f"{'dt_s':>10} {'dt/limit':>9} {'steps':>7} {'rel_err':>9} {'warm_ms':>9}", file=stream)
+    for r in rows:
+        print(f"{r['dt_s']:10.3g} {r['dt_over_limit']:9.3f} {r['steps']:7d} {r['rel_error']:9.2e} "
+              f"{1e3 * r['warm_s']:9.2f}", file=stream)
+    ss = result["study_sweep"]
+    print(f"study sweep, 44 runs x 1.5 ms at dt = 5e-8 s: {1e3 * ss['warm_s']:.1f} ms warm "
+          f"(impulse response + convolution), {ss['cold_s']:.2f} s cold; direct integration "
+          f"{ss['direct_warm_s']:.2f} s warm; the two agree to {agree:.1e}", file=stream)
+    print(f"particle-steps per second (1e5 particles, axial-linear kernel): {pps:.3g}", file=stream)
+    if json_path:
+        with open(json_path, "w") as fh:
+            json.dump(result, fh, indent=1)
+        print(f"wrote {json_path}", file=stream)
+    return result

@@ -1,0 +1,128 @@
+"""Each optional effect against a closed form; inactive effects change nothing."""
+
+import math
+
+import numpy as np
+import pytest
+
+import dem
+from pochhammer import PAPER_ROD
+
+K_N, M, R = 1.0e6, 1.0e-2, 0.01
+
+
+def pair(effects, sensors, excitations=(), gap=0.0):
+    p = dem.Particles(np.array([0.0, 2 * R - gap]), np.full(2, R), np.full(2, M))
+    return dem.Scene(p, dem.NearestNeighbours(2.5 * R), dem.NormalSpring(stiffness=K_N),
+                     effects=effects, excitations=excitations, sensors=sensors)
+
+
+def test_inactive_effects_give_the_minimal_scene_signal_to_round_off():
+    scene = dem.study_row(PAPER_ROD, 1.03, contact_modulus=dem.PUBLISHED_CONTACT_MODULUS[1.03])
+    dt = 0.5 * dem.critical_timestep(scene)
+    exc = (dem.tone_burst_force(0, 100e3, dt),)
+    base = dem.simulate(scene.with_(excitations=exc), duration=4e-4, dt=dt)
+    # shear springs under a purely axial load, and strength limits never reached
+    extra = scene.with_(excitations=exc, effects=(dem.OverlapRemoval(), dem.ShearSpring(0.3),
+                                                  dem.StrengthLimits(1e12, 1e12)))
+    assert extra.kernel_name == "planar-general"
+    other = dem.simulate(extra, duration=4e-4, dt=dt)
+    assert base.kernel == "axial-linear" and other.kernel == "planar-general"
+    for k in range(2):
+        a, b = base.signal(k), other.signal(k)
+        assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(a))  # round-off only
+
+
+def test_shear_spring_mode_frequency_is_sqrt_7ks_over_m():
+    """Two spheres joined by a shear spring, free to move laterally and rotate: the one
+    deforming mode has w^2 = K_s (2/m + 2R^2/I) = 7 K_s / m (I = 2/5 m R^2)."""
+    ratio = 0.25
+    scene = pair((dem.OverlapRemoval(), dem.ShearSpring(ratio)),
+                 (dem.Sensor(1, "contact_force", "lateral"),))
+    dt = 0.02 * dem.critical_timestep(scene)
+    pulse = dem.ForceHistory(1, [0.0, 5 * dt, 10 * dt], [0.0, 1.0, 0.0], "lateral")
+    res = dem.simulate(scene.with_(excitations=(pulse,)), duration=200 * dem.critical_timestep(scene), dt=dt)
+    f = res.signal(0)[20:]
+    t = res.times[20:]
+    up = np.flatnonzero((f[:-1] < 0) & (f[1:] >= 0))
+    tz = t[up] - f[up] * (t[up + 1] - t[up]) / (f[up + 1] - f[up])  # interpolated crossings
+    period = np.mean(np.diff(tz))
+    w_exact = math.sqrt(7 * ratio * K_N / M)
+    w_leapfrog = 2 / dt * math.asin(w_exact * dt / 2)  # the integrator's own frequency
+    assert 2 * math.pi / period == pytest.approx(w_leapfrog, rel=1e-5)
+    assert dem.critical_timestep(scene) < 2 / w_exact  # the stability limit sees the mode
+
+
+def test_strength_limit_breaks_at_T_R2_and_then_carries_nothing():
+    T = 1.0e7  # Pa: a tensile limit of T R^2 = 1000 N
+    scene = pair((dem.OverlapRemoval(), dem.StrengthLimits(cohesion=1e12, tensile=T)),
+                 (dem.Sensor(1, "contact_force"),))
+    dt = 0.05 * dem.critical_timestep(scene)
+    ramp_t = 2000 * dt
+    pull = lambda sign, p: dem.ForceHistory(p, [0.0, ramp_t], [0.0, sign * 2.0 * T * R * R])  # noqa: E731
+    res = dem.simulate(scene.with_(excitations=(pull(-1, 0), pull(1, 1))), duration=ramp_t, dt=dt)
+    force_on_1 = res.signal(0)  # tension pulls particle 1 back: negative
+    peak = -force_on_1.min()
+    assert peak == pytest.approx(T * R * R, rel=2e-3)
+    i = int(np.argmin(force_on_1))
+    assert np.all(force_on_1[i + 2:] == 0.0)  # broken and apart: no force
+
+
+def test_friction_caps_the_shear_force_at_mu_fn():
+    mu, fn = 0.4, 100.0
+    scene = pair((dem.OverlapRemoval(), dem.ShearSpring(0.5), dem.StrengthLimits(1e-3, 1e-3),
+                  dem.Friction(mu)),
+                 (dem.Sensor(1, "contact_force", "lateral"), dem.Sensor(1, "contact_force")))
+    dt = 0.05 * dem.critical_timestep(scene)
+    n = 1500
+    t = np.array([0.0, 200 * dt, n * dt])
+    squeeze = (dem.ForceHistory(0, t, [0.0, fn, fn]), dem.ForceHistory(1, t, [0.0, -fn, -fn]))
+    push = dem.ForceHistory(1, [0.0, 400 * dt, n * dt], [0.0, 0.0, 1.5 * mu * fn], "lateral")
+    res = dem.simulate(scene.with_(excitations=squeeze + (push,)), duration=n * dt, dt=dt)
+    lat, ax = res.signal(0), res.signal(1)
+    touching = ax > 0.5 * fn  # compression pushes particle 1 along +x
+    # Coulomb: the contact's lateral force never exceeds mu times its axial force (free
+    # rotation lets the pair roll, so the cap itself is not reached in this setup)
+    assert touching.sum() > 100
+    assert np.all(np.abs(lat[touching]) <= mu * np.abs(ax[touching]) * 1.02)
+
+
+def test_mass_proportional_damping_decays_as_exp_minus_alpha_t_over_2():
+    alpha = 50.0
+    scene = pair((dem.OverlapRemoval(), dem.Damping(mass_proportional=alpha)),
+                 (dem.Sensor(1, "contact_force"),))
+    dt = 0.01 * dem.critical_timestep(scene)
+    kick = dem.ForceHistory(1, [0.0, 5 * dt, 10 * dt], [0.0, 10.0, 0.0])
+    res = dem.simulate(scene.with_(excitations=(kick,)), duration=3000 * dt, dt=dt)
+    f, t = res.signal(0), res.times
+    pk = np.flatnonzero((f[1:-1] > f[:-2]) & (f[1:-1] >= f[2:])) + 1
+    pk = pk[f[pk] > 0]
+    rate = -np.polyfit(t[pk], np.log(f[pk]), 1)[0]
+    assert rate == pytest.approx(alpha / 2, rel=2e-2)
+
+
+def test_gravity_free_fall_is_exact_for_verlet():
+    g = -9.81
+    scene = pair((dem.OverlapRemoval(), dem.Gravity(axial=0.0, lateral=g)),
+                 (dem.Sensor(0, "displacement", "lateral"), dem.Sensor(1, "velocity", "lateral")))
+    res = dem.simulate(scene, duration=1e-2, dt=1e-5)
+    np.testing.assert_allclose(res.signal(0), 0.5 * g * res.times ** 2, rtol=1e-9, atol=1e-18)
+    np.testing.assert_allclose(res.signal(1), g * res.times, rtol=1e-9, atol=1e-18)
+
+
+def test_tensile_test_meets_the_long_wave_modulus():
+    for s in (0.95, 1.15):
+        ec = dem.PUBLISHED_CONTACT_MODULUS[s]
+        scene = dem.study_row(PAPER_ROD, s, contact_modulus=ec)
+        tt = dem.tensile_test(scene)
+        oracle = dem.long_wave_modulus(ec * PAPER_ROD.radius, s * PAPER_ROD.radius, PAPER_ROD.radius)
+        assert tt.youngs_modulus == pytest.approx(oracle, rel=1e-4)
+        assert tt.strain.size == 4 and np.all(np.diff(tt.strain) > 0)
+    assert scene.effect(dem.Damping) is None  # damping was added for the test only
+
+
+def test_calibrate_meets_the_target_modulus():
+    cal = dem.calibrate(PAPER_ROD, 1.05)
+    assert cal.youngs_modulus_dem == pytest.approx(PAPER_ROD.youngs_modulus, rel=1e-3)
+    assert cal.contact_modulus == pytest.approx(cal.contact_stiffness / PAPER_ROD.radius)
+    assert cal.particle_count == 187

@@ -1,0 +1,126 @@
+"""The integrator against exact solutions of the linear chain."""
+
+import math
+
+import numpy as np
+import pytest
+
+import dem
+from signals import tone_burst
+
+K_N, MASS, D = 1.0e6, 1.0e-2, 0.01
+FREQ = 2.0e3  # Hz, well below omega_max / 2 pi = 2 sqrt(K/m) / 2 pi ~ 3.2 kHz
+
+
+def chain(n, sensors, excitations=()):
+    p = dem.Particles(np.arange(n) * D, np.full(n, 0.52 * D), np.full(n, MASS))
+    return dem.Scene(p, dem.NearestNeighbours(1.5 * D), dem.NormalSpring(stiffness=K_N),
+                     effects=(dem.OverlapRemoval(),), excitations=excitations, sensors=sensors)
+
+
+def burst_integrals(f, cycles=5):
+    """Integrals of the tone burst against cos, sin, 1 and t (Gauss-Legendre, 2000 nodes:
+    exact to round-off for this smooth integrand)."""
+    T = cycles / f
+    x, wq = np.polynomial.legendre.leggauss(2000)
+    t = 0.5 * T * (x + 1)
+    w = 0.5 * T * wq
+    s = tone_burst(t, f, cycles=cycles)
+
+    def integrals(om):
+        om = np.atleast_1d(om)[None, :]
+        return ((w * s)[:, None] * np.cos(om * t[:, None])).sum(0), \
+               ((w * s)[:, None] * np.sin(om * t[:, None])).sum(0), (w * s).sum(), (w * s * t).sum()
+    return integrals
+
+
+def test_critical_timestep_is_the_free_chain_closed_form():
+    n = 30
+    scene = chain(n, (dem.Sensor(n - 1),))
+    w_max = 2 * math.sqrt(K_N / MASS) * math.sin((n - 1) * math.pi / (2 * n))
+    assert dem.critical_timestep(scene) == pytest.approx(2 / w_max, rel=1e-12)
+
+
+def test_signal_error_against_modal_solution_falls_as_dt_squared():
+    n = 40
+    base = chain(n, (dem.Sensor(n - 1, "velocity"),))
+    limit = dem.critical_timestep(base)
+    T = 5 / FREQ
+    duration = 4 * T
+    errs = []
+    for frac in (1 / 8, 1 / 16, 1 / 32):
+        dt = frac * limit
+        scene = base.with_(excitations=(dem.tone_burst_force(0, FREQ, dt),))
+        res = dem.simulate(scene, duration=duration, dt=dt)
+        after = res.times > T * 1.01
+        _, v = dem.modal_response(scene, 0, n - 1, res.times[after], burst_integrals(FREQ))
+        errs.append(np.max(np.abs(res.signal(0)[after] - v)) / np.max(np.abs(v)))
+    assert errs[0] / errs[1] == pytest.approx(4.0, rel=0.1)
+    assert errs[1] / errs[2] == pytest.approx(4.0, rel=0.1)
+    # and its size is that of leapfrog's leading phase error w t (w dt)^2 / 24
+    w = 2 * math.pi * FREQ
+    predicted = w * duration * (w * limit / 32) ** 2 / 24
+    assert 0.2 * predicted < errs[2] < 2 * predicted
+
+
+def test_infinite_chain_dispersion_recovered_from_signals():
+    """Between two sensors of a long chain (before any echo) the transfer function of a
+    right-going wave is exp(-i k dx), with the leapfrog chain's exact discrete relation
+    (2/dt) sin(w dt/2) = 2 sqrt(K/m) sin(k d/2)."""
+    n = 1400
+    a, b = 300, 500
+    scene = chain(n, (dem.Sensor(a, "velocity"), dem.Sensor(b, "velocity")))
+    dt = 0.25 * dem.critical_timestep(scene)
+    scene = scene.with_(excitations=(dem.tone_burst_force(0, FREQ, dt, cycles=8),))
+    c0 = D * math.sqrt(K_N / MASS)
+    duration = (b + 0.9 * (2 * n - 2 * b)) * D / c0 * 0.9  # well before the far-end echo
+    res = dem.simulate(scene, duration=duration, dt=dt)
+    xa, xb = res.signal(0), res.signal(1)
+    freqs = np.fft.rfftfreq(xa.size, dt)
+    Xa, Xb = np.fft.rfft(xa), np.fft.rfft(xb)
+    for f in (0.8 * FREQ, FREQ, 1.2 * FREQ):
+        i = int(round(f / freqs[1]))
+        om = 2 * math.pi * freqs[i]
+        k_exact = 2 / D * math.asin((2 / dt) * math.sin(om * dt / 2) / (2 * math.sqrt(K_N / MASS)))
+        phase = -np.angle(Xb[i] / Xa[i])  # = k (b - a) D mod 2 pi
+        k_meas = (phase + 2 * math.pi * round((k_exact * (b - a) * D - phase) / (2 * math.pi))) / ((b - a) * D)
+        assert k_meas == pytest.approx(k_exact, rel=1e-4)
+
+
+def test_energy_is_conserved_without_damping_over_many_transits():
+    n = 191
+    sens = tuple(dem.Sensor(i, q) for q in ("displacement", "velocity") for i in range(n))
+    scene = chain(n, sens)
+    dt = 0.1 * dem.critical_timestep(scene)
+    scene = scene.with_(excitations=(dem.tone_burst_force(0, FREQ, dt),))
+    res = dem.simulate(scene, duration=1.5e-3 * 40, dt=dt, record_every=50)
+    u, v = res.data[:, :n], res.data[:, n:]
+    g = K_N * np.diff(u, axis=1)
+    ku = np.pad(g, ((0, 0), (1, 0))) - np.pad(g, ((0, 0), (0, 1)))  # K u
+    energy = 0.5 * MASS * (v ** 2).sum(1) + 0.5 * (u * ku).sum(1)
+    # velocity Verlet conserves this modified energy of a linear system exactly
+    shadow = energy - dt ** 2 / 8 * (ku ** 2).sum(1) / MASS
+    after = res.times > 5 / FREQ + dt
+    e, sh = energy[after], shadow[after]
+    assert (sh.max() - sh.min()) / sh.mean() < 1e-11  # conserved to round-off: no drift
+    # the energy itself only oscillates, within the O((w_max dt)^2 / 4) of the modified form
+    w_max = 2 * math.sqrt(K_N / MASS)
+    assert (e.max() - e.min()) / e.mean() < (w_max * dt) ** 2 / 4
+
+
+def test_convolution_with_impulse_response_equals_direct_simulation():
+    n = 60
+    scene = chain(n, (dem.Sensor(n - 1, "displacement"), dem.Sensor(n - 1, "velocity"),
+                      dem.Sensor(n // 2, "acceleration")))
+    dt = 0.5 * dem.critical_timestep(scene)
+    steps = 4000
+    h0, h = dem.impulse_responses(scene, 0, steps=steps, dt=dt)
+    rng = np.random.default_rng(5)
+    forces = rng.normal(size=(steps + 1, 3))  # arbitrary force sequences, nonzero at step 0
+    conv = dem.linear_response(h0, h, forces)
+    for r in range(3):
+        hist = dem.ForceHistory(0, np.arange(steps + 1) * dt, forces[:, r])
+        direct = dem.simulate(scene.with_(excitations=(hist,)), duration=steps * dt, dt=dt)
+        for k in range(3):
+            ref = direct.signal(k)
+            assert np.max(np.abs(conv[r][:, k] - ref)) <= 1e-10 * np.max(np.abs(ref))
