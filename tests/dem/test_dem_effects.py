@@ -126,3 +126,14 @@ def test_calibrate_meets_the_target_modulus():
     assert cal.youngs_modulus_dem == pytest.approx(PAPER_ROD.youngs_modulus, rel=1e-3)
     assert cal.contact_modulus == pytest.approx(cal.contact_stiffness / PAPER_ROD.radius)
     assert cal.particle_count == 187
+
+
+def test_properties_table_for_both_stiffness_sources():
+    rows = dem.properties_table(PAPER_ROD, spacings=(0.95, 1.15))
+    assert [(r["spacing_over_radius"], r["stiffness_source"]) for r in rows] == [
+        (0.95, "calibrated"), (0.95, "published"), (1.15, "calibrated"), (1.15, "published")]
+    for r in rows:
+        assert r["youngs_modulus_dem"] == pytest.approx(r["youngs_modulus_long_wave"], rel=1e-4)
+        assert r["contact_stiffness"] == pytest.approx(r["contact_modulus"] * PAPER_ROD.radius)
+        if r["stiffness_source"] == "calibrated":
+            assert r["youngs_modulus_dem"] == pytest.approx(PAPER_ROD.youngs_modulus, rel=1e-3)
