@@ -150,6 +150,19 @@ def _planar_forces(d0, off0, ux, uy, th, dux, duy, dth, radii, pi, pj, kn, ks, f
 
 
 @numba.njit(cache=True)
+def _half_kick(vx, vy, om, ax, ay, al, half, fixed, vfix, scale):
+    """Half a velocity step; held particles take their prescribed axial speed vfix * scale."""
+    for i in range(vx.shape[0]):
+        vx[i] += half * ax[i]
+        vy[i] += half * ay[i]
+        om[i] += half * al[i]
+        if fixed[i]:
+            vx[i] = vfix[i] * scale
+            vy[i] = 0.0
+            om[i] = 0.0
+
+
+@numba.njit(cache=True)
 def planar_general(d0, off0, radii, mass, pi, pj, kn, ks, flags, params, alpha, lam, grav,
                    fixed, vfix, vprof, exc_p, exc_dir, fext, dt, steps, every, sens_p, sens_q,
                    sens_dir, out, state_out):
@@ -184,14 +197,8 @@ def planar_general(d0, off0, radii, mass, pi, pj, kn, ks, flags, params, alpha, 
     half = 0.5 * dt
     for s in range(0, steps + 1):
         if s > 0:
+            _half_kick(vx, vy, om, ax, ay, al, half, fixed, vfix, vprof[s])
             for i in range(n):
-                vx[i] += half * ax[i]
-                vy[i] += half * ay[i]
-                om[i] += half * al[i]
-                if fixed[i]:
-                    vx[i] = vfix[i] * vprof[s]
-                    vy[i] = 0.0
-                    om[i] = 0.0
                 dux[i] = dt * vx[i]
                 duy[i] = dt * vy[i]
                 dth[i] = dt * om[i]
@@ -220,14 +227,7 @@ def planar_general(d0, off0, radii, mass, pi, pj, kn, ks, flags, params, alpha, 
             ay[i] = fy[i] / mass[i]
             al[i] = tq[i] / inertia[i]
         if s > 0:
-            for i in range(n):
-                vx[i] += half * ax[i]
-                vy[i] += half * ay[i]
-                om[i] += half * al[i]
-                if fixed[i]:
-                    vx[i] = vfix[i] * vprof[s]
-                    vy[i] = 0.0
-                    om[i] = 0.0
+            _half_kick(vx, vy, om, ax, ay, al, half, fixed, vfix, vprof[s])
         if s % every == 0:
             row = s // every
             for k in range(sens_p.shape[0]):
