@@ -30,7 +30,7 @@ def test_inactive_effects_give_the_minimal_scene_signal_to_round_off():
     assert base.kernel == "axial-linear" and other.kernel == "planar-general"
     for k in range(2):
         a, b = base.signal(k), other.signal(k)
-        assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(a))  # round-off only
+        assert np.max(np.abs(a - b)) <= 1e-13 * np.max(np.abs(a))  # round-off only
 
 
 def test_shear_spring_mode_frequency_is_sqrt_7ks_over_m():
@@ -137,3 +137,52 @@ def test_properties_table_for_both_stiffness_sources():
         assert r["contact_stiffness"] == pytest.approx(r["contact_modulus"] * PAPER_ROD.radius)
         if r["stiffness_source"] == "calibrated":
             assert r["youngs_modulus_dem"] == pytest.approx(PAPER_ROD.youngs_modulus, rel=1e-3)
+
+
+def _contact_law_step(state, du_lat, flags, params, kn=K_N, ks=0.5 * K_N, squeeze=1e-4):
+    """One call of the planar contact law for a pair squeezed by ``squeeze`` (m), with a
+    prescribed lateral increment of particle 1: the law in isolation, kinematics imposed."""
+    from dem._kernels import _planar_forces
+
+    ux = np.array([0.0, -squeeze])
+    state["uy"][1] += du_lat
+    z = np.zeros(2)
+    out = [np.zeros(2) for _ in range(5)]
+    _planar_forces(np.array([2 * R]), np.zeros(1), ux, state["uy"], z, z,
+                   np.array([0.0, du_lat]), z, np.full(2, R), np.array([0]), np.array([1]),
+                   np.array([kn]), np.array([ks]), state["fs"], state["bonded"], flags, params,
+                   *out)
+    return out  # fx, fy, tq, cx, cy
+
+
+def test_coulomb_friction_law_caps_shear_at_mu_fn_during_imposed_slip():
+    mu = 0.3
+    flags = np.array([True, True, True])
+    params = np.array([1e-3, 1e12, mu])  # cohesion tiny: the bond breaks on the first shear
+    state = dict(uy=np.zeros(2), fs=np.zeros(1), bonded=np.ones(1, dtype=bool))
+    ratio = []
+    for _ in range(200):  # ks * 1e-6 m = 0.5 N of shear per step: the cap is hit near step 60
+        _, _, _, cx, cy = _contact_law_step(state, 1e-6, flags, params)
+        dx, dy = 2 * R - 1e-4, state["uy"][1]
+        n = np.array([dx, dy]) / np.hypot(dx, dy)
+        f1 = np.array([cx[1], cy[1]])  # contact force on particle 1
+        fn, fs = f1 @ n, f1 @ np.array([-n[1], n[0]])
+        ratio.append(abs(fs) / fn)
+    assert not state["bonded"][0]
+    assert np.all(np.array(ratio) <= mu * (1 + 1e-12))  # never above the Coulomb cap
+    assert ratio[-1] == pytest.approx(mu, rel=1e-12)  # sliding, at the cap
+    assert ratio[20] < 0.5 * mu  # and below it before slip (elastic shear)
+
+
+def test_bonded_contact_breaks_when_shear_exceeds_c_r2():
+    C = 1e6  # C R^2 = 100 N; ks * du = 0.5 N of shear per step
+    flags = np.array([True, True, False])
+    params = np.array([C, 1e12, 0.0])
+    state = dict(uy=np.zeros(2), fs=np.zeros(1), bonded=np.ones(1, dtype=bool))
+    steps = 0
+    while state["bonded"][0] and steps < 1000:
+        _contact_law_step(state, 1e-6, flags, params)
+        steps += 1
+    # broken on the first step whose shear passes C R^2 = 100 N: 0.5 N per step -> step 201
+    assert steps == 201
+    assert state["fs"][0] == 0.0  # broken without friction: no shear is carried

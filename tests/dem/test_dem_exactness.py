@@ -124,3 +124,22 @@ def test_convolution_with_impulse_response_equals_direct_simulation():
         for k in range(3):
             ref = direct.signal(k)
             assert np.max(np.abs(conv[r][:, k] - ref)) <= 1e-10 * np.max(np.abs(ref))
+
+
+def test_study_scene_conserves_energy_over_the_studys_1p5_ms():
+    from pochhammer import PAPER_ROD
+
+    s = 1.03
+    scene = dem.study_row(PAPER_ROD, s, contact_modulus=dem.PUBLISHED_CONTACT_MODULUS[s])
+    n = scene.particles.count
+    m, kn, dt = scene.particles.masses[0], scene.stiffness[0], 5e-8
+    sens = tuple(dem.Sensor(i, q) for q in ("displacement", "velocity") for i in range(n))
+    scene = scene.with_(sensors=sens, excitations=(dem.tone_burst_force(0, 100e3, dt),))
+    res = dem.simulate(scene, duration=1.5e-3, dt=dt, record_every=100)
+    u, v = res.data[:, :n], res.data[:, n:]
+    g = kn * np.diff(u, axis=1)
+    ku = np.pad(g, ((0, 0), (1, 0))) - np.pad(g, ((0, 0), (0, 1)))
+    shadow = 0.5 * m * (v ** 2).sum(1) + 0.5 * (u * ku).sum(1) - dt ** 2 / 8 * (ku ** 2).sum(1) / m
+    after = res.times > 5 / 100e3 + dt
+    sh = shadow[after]
+    assert (sh.max() - sh.min()) / sh.mean() < 1e-10
