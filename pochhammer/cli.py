@@ -1,4 +1,4 @@
-"""Command line: ``pochhammer curves``, ``simulate``, ``bench tracer|dem``.
+"""Command line: ``pochhammer curves``, ``simulate``, ``reproduce``, ``bench tracer|dem``.
 
 Bad input prints one line naming the parameter and exits with status 2.
 """
@@ -84,6 +84,23 @@ def _build_parser() -> argparse.ArgumentParser:
     s.add_argument("--csv", metavar="FILE", help="far-end time_s,displacement_m,velocity_m_s")
     s.add_argument("--plot", metavar="FILE.png", help="plot of the far-end velocity")
     s.set_defaults(func=_cmd_simulate)
+
+    r = sub.add_parser("reproduce", help="the study: DEM velocities, RSS against theory, best spacing",
+                       description="Reproduce Knak et al. (2022): for each spacing and stiffness "
+                                   "source, DEM peak-to-peak velocities at each frequency and their "
+                                   "RSS against the Pochhammer-Chree L(0,1) group velocity; then a "
+                                   "continuous search over the spacing and the stiffness sensitivity.")
+    r.add_argument("--out", metavar="DIR", default="study", help="output folder (default %(default)s)")
+    r.add_argument("--spacings", type=_float_list, default=None, metavar="S1,S2,...",
+                   help="spacings as multiples of R (default 0.95,1.03,1.05,1.15)")
+    r.add_argument("--frequencies", type=_float_list, default=None, metavar="F1,F2,...",
+                   help="burst centre frequencies, Hz (default 50e3..150e3 in 10e3 steps)")
+    r.add_argument("--stiffness", choices=("published", "calibrated", "both"), default="both",
+                   help="contact stiffness source (default %(default)s)")
+    r.add_argument("--no-search", action="store_true", help="skip the spacing search and sensitivity")
+    r.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run the models on a Dask cluster (needs pochhammer[distributed])")
+    r.set_defaults(func=_cmd_reproduce)
 
     b = sub.add_parser("bench", help="benchmarks (tables printed to the terminal)",
                        description="What accuracy costs: error against a high-precision "
@@ -182,6 +199,25 @@ def _cmd_simulate(args) -> int:
         plt.savefig(args.plot, dpi=120)
         plt.close("all")
         print(f"wrote {args.plot}")
+    return 0
+
+
+def _cmd_reproduce(args) -> int:
+    from .reproduce import StudyConfig, make_executor, run_study
+
+    kw = {}
+    if args.spacings is not None:
+        kw["spacings"] = tuple(args.spacings)
+    if args.frequencies is not None:
+        kw["frequencies"] = tuple(args.frequencies)
+    cfg = StudyConfig(stiffness=args.stiffness, search=not args.no_search, **kw)
+    ex = make_executor(args.scheduler) if args.scheduler else None
+    try:
+        run_study(cfg, args.out, executor=ex)
+    finally:
+        if ex is not None:
+            ex.shutdown()
+    print(f"wrote {args.out}/study.json, properties.csv, rss.csv and plots")
     return 0
 
 

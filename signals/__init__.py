@@ -1,5 +1,14 @@
-"""signals: tone bursts (envelopes, peak-to-peak velocity, PCC and RSS are to come)."""
+"""signals: tone bursts, envelopes, peak-to-peak velocity, PCC, RSS and theoretical signals.
 
-from ._bursts import DEFAULT_CYCLES, tone_burst
+SciPy-style: data first, explicit time bases, keyword-only options. Degenerate input
+warns (:class:`DegenerateSignalWarning`) and returns NaN; bad parameters raise.
+"""
 
-__all__ = ["tone_burst", "DEFAULT_CYCLES"]
+from ._analysis import DegenerateSignalWarning, envelope, pcc, rss
+from ._bursts import DEFAULT_CYCLES, burst_duration, tone_burst, tone_burst_spectrum
+from ._theory import theoretical_signal
+from ._velocity import SEPARATION, PacketError, PeakToPeak, peak_to_peak_velocity
+
+__all__ = ["tone_burst", "tone_burst_spectrum", "burst_duration", "DEFAULT_CYCLES", "envelope",
+           "pcc", "rss", "DegenerateSignalWarning", "peak_to_peak_velocity", "PeakToPeak",
+           "PacketError", "SEPARATION", "theoretical_signal"]

@@ -1,4 +1,4 @@
-"""Tone bursts (SPEC section 4)."""
+"""Tone bursts and their spectrum (SPEC section 4)."""
 
 from __future__ import annotations
 
@@ -6,10 +6,23 @@ import numpy as np
 
 from pochhammer._validation import require_positive
 
-__all__ = ["tone_burst", "DEFAULT_CYCLES"]
+__all__ = ["tone_burst", "tone_burst_spectrum", "burst_duration", "DEFAULT_CYCLES"]
 
 #: Cycles of the study's excitation.
 DEFAULT_CYCLES = 5
+
+
+def _check(frequency, cycles):
+    f = require_positive("frequency", frequency)
+    if not isinstance(cycles, (int, np.integer)) or isinstance(cycles, bool) or cycles < 1:
+        raise ValueError(f"cycles={cycles!r} must be an integer >= 1")
+    return f, int(cycles)
+
+
+def burst_duration(frequency: float, *, cycles: int = DEFAULT_CYCLES) -> float:
+    """Length N / f of the burst, s."""
+    f, n = _check(frequency, cycles)
+    return n / f
 
 
 def tone_burst(t, frequency: float, *, cycles: int = DEFAULT_CYCLES, amplitude: float = 1.0):
@@ -34,10 +47,33 @@ def tone_burst(t, frequency: float, *, cycles: int = DEFAULT_CYCLES, amplitude: 
     >>> float(tone_burst(np.array([0.0]), 100e3)[0])
     0.0
     """
-    f = require_positive("frequency", frequency)
-    if not isinstance(cycles, (int, np.integer)) or isinstance(cycles, bool) or cycles < 1:
-        raise ValueError(f"cycles={cycles!r} must be an integer >= 1")
+    f, n = _check(frequency, cycles)
     t = np.asarray(t, dtype=float)
     ph = 2 * np.pi * f * t
-    s = amplitude * np.sin(ph) * 0.5 * (1 - np.cos(ph / cycles))
-    return np.where((t >= 0) & (t <= cycles / f), s, 0.0)
+    s = amplitude * np.sin(ph) * 0.5 * (1 - np.cos(ph / n))
+    return np.where((t >= 0) & (t <= n / f), s, 0.0)
+
+
+def tone_burst_spectrum(omega, frequency: float, *, cycles: int = DEFAULT_CYCLES,
+                        amplitude: float = 1.0):
+    """Fourier transform S(omega) = integral of s(t) exp(-i omega t) dt, in closed form.
+
+    ``omega`` in rad/s (any shape); returns complex values in (units of s) * s.
+
+    Notes
+    -----
+    s(t) = sin(a t)/2 - [sin(a+ t) + sin(a- t)]/4 on [0, T], a = 2 pi f, a+- = a (1 +- 1/N),
+    and the integral of exp(i b t) over [0, T] is T exp(i b T / 2) sinc(b T / 2 pi).
+    """
+    f, n = _check(frequency, cycles)
+    w = np.asarray(omega, dtype=float)
+    T = n / f
+    a = 2 * np.pi * f
+
+    def E(b):
+        return T * np.exp(0.5j * b * T) * np.sinc(b * T / (2 * np.pi))
+
+    def sin_ft(c):  # integral of sin(c t) exp(-i w t) over [0, T]
+        return (E(c - w) - E(-c - w)) / 2j
+
+    return amplitude * (0.5 * sin_ft(a) - 0.25 * (sin_ft(a * (1 + 1 / n)) + sin_ft(a * (1 - 1 / n))))

@@ -78,3 +78,25 @@ def test_simulate_bad_input_is_one_line_and_status_2(args, name):
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and name in lines[0], p.stderr
+
+
+@pytest.mark.parametrize("args,name", [
+    (["reproduce", "--spacings", "1.1"], "published"),
+    (["reproduce", "--spacings", "x"], "--spacings"),
+    (["reproduce", "--frequencies", "-5"], "frequencies"),
+    (["reproduce", "--stiffness", "guessed"], "--stiffness"),
+])
+def test_reproduce_bad_input_is_one_line_and_status_2(args, name, tmp_path):
+    p = run(*args, "--out", str(tmp_path / "o"))
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0], p.stderr
+    assert not (tmp_path / "o").exists()  # nothing written on bad input
+
+
+def test_reproduce_short_run_writes_its_outputs(tmp_path):
+    p = run("reproduce", "--spacings", "1.03", "--frequencies", "80e3,120e3", "--no-search",
+            "--out", "o", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert "RSS" in p.stdout and "best published" in p.stdout
+    assert (tmp_path / "o" / "study.json").exists() and (tmp_path / "o" / "rss.csv").exists()

@@ -1,0 +1,76 @@
+"""Theoretical far-end signals of a rod that obeys the Pochhammer-Chree dispersion (SPEC 5)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import fft as sfft
+
+from pochhammer import Rod, dispersion
+from pochhammer._validation import as_float_array, require_positive
+
+from ._bursts import DEFAULT_CYCLES, tone_burst_spectrum
+
+__all__ = ["theoretical_signal", "SPECTRUM_FLOOR"]
+
+#: Spectral lines below this fraction of the burst spectrum's peak are dropped (their
+#: wavenumbers are not traced); the omitted energy is below double-precision round-off.
+SPECTRUM_FLOOR = 1e-13
+
+
+def theoretical_signal(rod: Rod, t, frequency: float, travel_length: float, *,
+                       cycles: int = DEFAULT_CYCLES, transits: int | None = None,
+                       wavenumber=None):
+    """Far-end signal of an N-cycle burst carried by L(0,1), echoes included.
+
+    x(t) = sum_m F^-1[ S(omega) exp(-i k(omega) (2m+1) L) ] for the transits m = 0, 1, ...
+    that arrive before the end of ``t`` (free ends: every transit with the same sign, as
+    for velocity). S is the burst's closed-form spectrum; k(omega) comes from the tracer.
+
+    Parameters
+    ----------
+    rod : Rod
+    t : array_like
+        Uniform time base from 0, s.
+    frequency : float
+        Burst centre frequency, Hz.
+    travel_length : float
+        Source-to-sensor distance L, m.
+    transits : int, optional
+        Number of transits (default: all that can arrive within the record at c_0).
+    wavenumber : callable, optional
+        omega (rad/s, array) -> k (rad/m); default the tracer's L(0,1). A non-dispersive
+        ``lambda w: w / c`` gives the delayed bursts exactly (a test oracle).
+
+    Returns
+    -------
+    ndarray
+        The signal on ``t``, in the burst's units times the factor that converts force to
+        far-end velocity (left out: it only scales the signal).
+    """
+    t = as_float_array("t", t)
+    L = require_positive("travel_length", travel_length)
+    dt = t[1] - t[0]
+    if t[0] != 0 or not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
+        raise ValueError("t must be uniformly spaced and start at 0")
+    if transits is None:
+        transits = int((t[-1] * rod.c_bar / L + 1) // 2) + 1
+    if not isinstance(transits, (int, np.integer)) or transits < 1:
+        raise ValueError(f"transits={transits!r} must be an integer >= 1")
+    # pad so that nothing wraps around: the record plus the last transit's spread
+    m = sfft.next_fast_len(2 * t.size, real=True)
+    om = 2 * np.pi * sfft.rfftfreq(m, dt)
+    S = tone_burst_spectrum(om, frequency, cycles=cycles)
+    keep = np.abs(S) > SPECTRUM_FLOOR * np.abs(S).max()
+    k = np.zeros(om.size)
+    if wavenumber is None:
+        curves = dispersion(rod, om[keep] / (2 * np.pi))
+        b1 = curves.branch(1)
+        order = np.argsort(b1.frequency)
+        k[keep] = b1.wavenumber[order]
+    else:
+        k[keep] = np.asarray(wavenumber(om[keep]), dtype=float)
+    H = np.zeros(om.size, dtype=complex)
+    for j in range(transits):
+        H += np.exp(-1j * k * (2 * j + 1) * L)
+    X = np.where(keep, S * H, 0.0)
+    return sfft.irfft(X, m)[: t.size] / dt

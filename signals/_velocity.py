@@ -1,0 +1,133 @@
+"""Peak-to-peak group velocity from a sensor signal (SPEC section 4)."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from pochhammer._validation import as_float_array, require_finite, require_positive
+
+from ._analysis import DegenerateSignalWarning, envelope
+
+__all__ = ["PeakToPeak", "peak_to_peak_velocity", "SEPARATION", "PacketError"]
+
+#: Between the two packets the envelope must fall below this fraction of the smaller
+#: peak, or the packets are taken to overlap (and no velocity is returned).
+SEPARATION = 0.5
+
+
+class PacketError(ValueError):
+    """The direct arrival and its echo could not be told apart (with strict=True)."""
+
+
+@dataclass(frozen=True)
+class PeakToPeak:
+    """Result of :func:`peak_to_peak_velocity`.
+
+    velocity : m/s, ``2 L / (t_echo - t_direct)``; NaN when ``ok`` is False.
+    t_direct, t_echo : envelope peak times, s (sub-sample), NaN when not found.
+    ok : bool; ``reason`` says why not.
+    """
+
+    velocity: float
+    t_direct: float
+    t_echo: float
+    ok: bool
+    reason: str = ""
+
+
+def _subsample_peak(t, env, i):
+    """Peak time by a parabola through log(env) at i-1, i, i+1 (exact for a Gaussian)."""
+    y0, y1, y2 = np.log(env[i - 1:i + 2])
+    den = y0 - 2 * y1 + y2
+    shift = 0.5 * (y0 - y2) / den if den < 0 else 0.0
+    return t[i] + shift * (t[1] - t[0])
+
+
+def peak_to_peak_velocity(t, x, travel_length: float, *, speed_range, delay: float = 0.0,
+                          separation: float = SEPARATION, strict: bool = False) -> PeakToPeak:
+    """Velocity from the envelope peaks of the direct arrival and its first echo.
+
+    Parameters
+    ----------
+    t : array_like
+        Uniform time base, s.
+    x : array_like
+        Sensor signal at the far end (any unit).
+    travel_length : float
+        Source-to-sensor distance L, m; the echo travels 2 L further.
+    speed_range : (float, float)
+        Slowest and fastest group velocity the packet may have, m/s. The direct arrival
+        is sought in ``delay + [L/c_max, L/c_min]`` and the echo in
+        ``delay + [3L/c_max, 3L/c_min]``; the windows must not overlap (c_max < 3 c_min).
+    delay : float
+        Time of the excitation's own envelope peak, s (N / 2f for an N-cycle burst).
+    separation : float
+        See :data:`SEPARATION`.
+    strict : bool
+        Raise :class:`PacketError` instead of returning a flagged result.
+
+    Returns
+    -------
+    PeakToPeak
+        A peak at the edge of its window (no packet inside), windows beyond the record,
+        or overlapping packets give ``ok=False`` with a reason, never a wrong number. A
+        constant signal warns (DegenerateSignalWarning) and gives NaN.
+    """
+    t = as_float_array("t", t)
+    x = as_float_array("x", x)
+    if t.size != x.size:
+        raise ValueError(f"t and x must have one length; got {t.size} and {x.size}")
+    if t.size < 8:
+        raise ValueError(f"t holds {t.size} samples; need at least 8")
+    dt = t[1] - t[0]
+    if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=0):
+        raise ValueError("t must be uniformly spaced")
+    L = require_positive("travel_length", travel_length)
+    try:
+        c_min, c_max = (float(v) for v in speed_range)
+    except (TypeError, ValueError):
+        raise ValueError(f"speed_range={speed_range!r} must be (c_min, c_max) in m/s") from None
+    if not (0 < c_min < c_max < 3 * c_min):
+        raise ValueError(f"speed_range={speed_range!r} must satisfy 0 < c_min < c_max < 3 c_min "
+                         "(else the direct and echo windows overlap)")
+    delay = require_finite("delay", delay)
+    if not 0 < separation < 1:
+        raise ValueError(f"separation={separation!r} must satisfy 0 < separation < 1")
+
+    def fail(reason):
+        if strict:
+            raise PacketError(reason)
+        return PeakToPeak(math.nan, math.nan, math.nan, False, reason)
+
+    if np.ptp(x) == 0:
+        warnings.warn("peak_to_peak_velocity: constant signal, no packet: NaN",
+                      DegenerateSignalWarning, stacklevel=2)
+        return PeakToPeak(math.nan, math.nan, math.nan, False, "constant signal")
+    env = envelope(x)
+    peaks = []
+    for name, lo, hi in (("direct arrival", delay + L / c_max, delay + L / c_min),
+                         ("echo", delay + 3 * L / c_max, delay + 3 * L / c_min)):
+        if lo >= t[-1]:
+            return fail(f"{name} window [{lo:.6g}, {hi:.6g}] s starts after the record ends "
+                        f"({t[-1]:.6g} s)")
+        hi = min(hi, t[-1])  # a packet found before the record ends is still measured
+        i0 = int(np.searchsorted(t, lo))
+        i1 = int(np.searchsorted(t, hi, side="right"))
+        if i1 - i0 < 3:
+            return fail(f"{name} window holds fewer than 3 samples")
+        i = i0 + int(np.argmax(env[i0:i1]))
+        if i in (i0, i1 - 1):
+            return fail(f"{name}: the envelope has no peak inside its window (packet slower or "
+                        f"faster than speed_range)")
+        peaks.append(i)
+    i1, i2 = peaks
+    if env[i1:i2 + 1].min() > separation * min(env[i1], env[i2]):
+        return fail("the direct arrival and its echo overlap (the envelope does not fall "
+                    f"below {separation} of the smaller peak between them)")
+    t1 = _subsample_peak(t, env, i1)
+    t2 = _subsample_peak(t, env, i2)
+    return PeakToPeak(2 * L / (t2 - t1), t1, t2, True)
