@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import json
+import warnings
 import math
 import os
 import shutil
@@ -259,13 +260,21 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
             prog.advance()
         for m in models:
             m["frequencies_hz"] = list(map(float, freqs))
-            m["rss"] = sg.rss(np.asarray(m["velocities_m_s"]), theory_cg)
+            v = np.asarray(m["velocities_m_s"], dtype=float)
+            ok = np.isfinite(v)
+            # over every frequency (NaN, with a warning, if any velocity could not be
+            # measured), and over the measured ones only, with their count
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", sg.DegenerateSignalWarning)
+                m["rss"] = sg.rss(v, theory_cg)
+            m["rss_measured"] = sg.rss(v[ok], theory_cg[ok]) if ok.any() else math.nan
+            m["frequencies_measured"] = int(ok.sum())
             step = int(round(THEORY_DT / cfg.dt))
             m["pcc"] = []
             for k, f in enumerate(freqs):
                 ref = sg.theoretical_signal(rod, t_th, f, m["travel_length"], cycles=cfg.cycles)
                 m["pcc"].append(sg.pcc(sg.envelope(m["signals"][k][::step][:t_th.size]), sg.envelope(ref)))
-        optimum, search_rows, sensitivity = None, [], []
+        optimum, search_rows, sensitivity, ranking = None, [], [], {}
         if cfg.search:
             search_rows, best = _spacing_search(cfg, theory_cg, prog)
             optimum = dict(spacing_over_radius=best[0], rss=best[1], contact_stiffness=best[2],
@@ -276,6 +285,11 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
                     r, _ = _rss_for(cfg, theory_cg, s, kn * (1 + dlt))
                     sensitivity.append(dict(spacing_over_radius=s, youngs_modulus_change=dlt, rss=r))
                     prog.advance()
+            ranking = {}
+            for dlt in SENSITIVITY:
+                rows = sorted((x for x in sensitivity if x["youngs_modulus_change"] == dlt),
+                              key=lambda x: x["rss"])
+                ranking[f"{dlt:+.2f}"] = [x["spacing_over_radius"] for x in rows]
     result = dict(
         rod=dict(radius_m=rod.radius, density_kg_m3=rod.density, youngs_modulus_pa=rod.youngs_modulus,
                  poisson_ratio=rod.poisson_ratio, length_m=cfg.length),
@@ -286,7 +300,7 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
         models=[{k: _plain(v) for k, v in m.items() if k not in ("signals", "times")} for m in models],
         optimum=optimum, spacing_search=[dict(spacing_over_radius=r[0], rss=r[1], contact_stiffness=r[2])
                                          for r in search_rows],
-        sensitivity=sensitivity,
+        sensitivity=sensitivity, sensitivity_ranking=ranking,
     )
     for src in cfg.sources:
         ranked = sorted((m for m in result["models"] if m["stiffness_source"] == src),
@@ -325,11 +339,12 @@ PROPERTY_COLUMNS = ("spacing_over_radius", "stiffness_source", "particle_count",
 def _print_tables(result, stream):
     print("properties (SI units):", file=stream)
     print(f"{'d/R':>5} {'source':>10} {'N':>4} {'rho_p':>9} {'K_n (N/m)':>11} {'E_c (Pa)':>11} "
-          f"{'E_DEM (GPa)':>11} {'RSS (m/s)^2':>12}", file=stream)
+          f"{'E_DEM (GPa)':>11} {'RSS (m/s)^2':>12} {'RSS measured':>13}", file=stream)
     for m in result["models"]:
         print(f"{m['spacing_over_radius']:5.3g} {m['stiffness_source']:>10} {m['particle_count']:4d} "
               f"{m['particle_density']:9.1f} {m['contact_stiffness']:11.4g} {m['contact_modulus']:11.4g} "
-              f"{m['youngs_modulus_dem'] / 1e9:11.2f} {m['rss']:12.4g}", file=stream)
+              f"{m['youngs_modulus_dem'] / 1e9:11.2f} {m['rss']:12.4g} "
+              f"{m['rss_measured']:9.4g} ({m['frequencies_measured']})", file=stream)
     f = result["frequencies_hz"]
     print("velocities (m/s):  f_kHz  " + " ".join(f"{x / 1e3:7.0f}" for x in f), file=stream)
     print("  theory c_g             " + " ".join(f"{x:7.1f}" for x in result["theory_group_velocity_m_s"]), file=stream)
@@ -344,6 +359,8 @@ def _print_tables(result, stream):
         o = result["optimum"]
         print(f"optimum spacing (continuous search, K_n recalibrated): d = {o['spacing_over_radius']:.4f}R, "
               f"RSS = {o['rss']:.4g} (m/s)^2", file=stream)
+    for dlt, order in result.get("sensitivity_ranking", {}).items():
+        print(f"ranking with E_DEM {dlt}: " + " < ".join(f"{x}R" for x in order), file=stream)
 
 
 def _write_outputs(result, models, theory_sig, t_th, out: Path, cfg):
@@ -358,11 +375,14 @@ def _write_outputs(result, models, theory_sig, t_th, out: Path, cfg):
                 w.writerow([m[c] for c in PROPERTY_COLUMNS])
         with (tmp / "rss.csv").open("w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["spacing_over_radius", "stiffness_source", "rss_m2_s2"]
+            w.writerow(["spacing_over_radius", "stiffness_source", "rss_m2_s2", "rss_measured_m2_s2",
+                        "frequencies_measured"]
                        + [f"v_{f / 1e3:g}khz_m_s" for f in result["frequencies_hz"]])
             for m in result["models"]:
-                w.writerow([m["spacing_over_radius"], m["stiffness_source"], m["rss"]] + m["velocities_m_s"])
-            w.writerow(["theory", "group_velocity", 0.0] + result["theory_group_velocity_m_s"])
+                w.writerow([m["spacing_over_radius"], m["stiffness_source"], m["rss"], m["rss_measured"],
+                            m["frequencies_measured"]] + m["velocities_m_s"])
+            w.writerow(["theory", "group_velocity", 0.0, 0.0, len(result["frequencies_hz"])]
+                       + result["theory_group_velocity_m_s"])
         _plots(result, models, theory_sig, t_th, tmp, cfg)
         for p in tmp.iterdir():
             shutil.move(str(p), out / p.name)
