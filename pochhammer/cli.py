@@ -150,16 +150,23 @@ def _cmd_curves(args) -> int:
     if args.json:
         print(f"wrote {curves.to_json(args.json)}")
     if args.plot:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        curves.plot()
-        plt.gcf().suptitle(f"L(0,n) of a rod, a = {rod.radius * 1e3:g} mm, nu = {rod.poisson_ratio:g}")
-        plt.tight_layout()
-        plt.savefig(args.plot, dpi=120)
-        plt.close("all")
-        print(f"wrote {args.plot}")
+        _save_plot(args.plot, curves.plot,
+                   f"L(0,n) of a rod, a = {rod.radius * 1e3:g} mm, nu = {rod.poisson_ratio:g}")
     return 0
+
+
+def _save_plot(path, draw, title):
+    """Draw with ``draw()`` on a new figure (no screen needed), title it, save to ``path``."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    draw()
+    plt.gcf().suptitle(title)
+    plt.tight_layout()
+    plt.savefig(path, dpi=120)
+    plt.close("all")
+    print(f"wrote {path}")
 
 
 def _cmd_simulate(args) -> int:
@@ -190,15 +197,8 @@ def _cmd_simulate(args) -> int:
         res.to_csv(args.csv, header=["time_s", "displacement_m", "velocity_m_s"])
         print(f"wrote {args.csv}")
     if args.plot:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        res.plot(index=1)
-        plt.title(f"far end, d = {args.spacing}R, f = {args.frequency / 1e3:g} kHz, {args.stiffness} K_n")
-        plt.tight_layout()
-        plt.savefig(args.plot, dpi=120)
-        plt.close("all")
-        print(f"wrote {args.plot}")
+        _save_plot(args.plot, lambda: res.plot(index=1),
+                   f"far end, d = {args.spacing}R, f = {args.frequency / 1e3:g} kHz, {args.stiffness} K_n")
     return 0
 
 

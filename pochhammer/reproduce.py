@@ -250,13 +250,12 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
                 ex.shutdown()
         # theoretical signals on a coarser grid; the extractor run on them
         t_th = np.arange(int(round(cfg.duration / THEORY_DT)) + 1) * THEORY_DT
-        theory_p2p, theory_sig = [], []
+        theory_p2p = []
         for f in freqs:
             x = sg.theoretical_signal(rod, t_th, f, cfg.length, cycles=cfg.cycles)
             r = sg.peak_to_peak_velocity(t_th, x, cfg.length, speed_range=_speed_range(rod.c_bar),
                                          delay=cfg.cycles / (2 * f))
             theory_p2p.append(r.velocity)
-            theory_sig.append(x)
             prog.advance()
         for m in models:
             m["frequencies_hz"] = list(map(float, freqs))
@@ -308,7 +307,7 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
         result[f"best_{src}"] = ranked[0]["spacing_over_radius"] if ranked else None
     _print_tables(result, stream)
     if out_dir is not None:
-        _write_outputs(result, models, theory_sig, t_th, Path(out_dir), cfg)
+        _write_outputs(result, models, Path(out_dir), cfg)
     return result
 
 
@@ -363,7 +362,7 @@ def _print_tables(result, stream):
         print(f"ranking with E_DEM {dlt}: " + " < ".join(f"{x}R" for x in order), file=stream)
 
 
-def _write_outputs(result, models, theory_sig, t_th, out: Path, cfg):
+def _write_outputs(result, models, out: Path, cfg):
     out.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=out, prefix=".partial-"))
     try:
@@ -383,14 +382,27 @@ def _write_outputs(result, models, theory_sig, t_th, out: Path, cfg):
                             m["frequencies_measured"]] + m["velocities_m_s"])
             w.writerow(["theory", "group_velocity", 0.0, 0.0, len(result["frequencies_hz"])]
                        + result["theory_group_velocity_m_s"])
-        _plots(result, models, theory_sig, t_th, tmp, cfg)
+        _plots(result, models, tmp, cfg)
         for p in tmp.iterdir():
             shutil.move(str(p), out / p.name)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _plots(result, models, theory_sig, t_th, out: Path, cfg):
+def _finish(fig, ax, ylabel, path):
+    """Label a per-frequency plot, save it and close it."""
+    import matplotlib.pyplot as plt
+
+    ax.set_xlabel("frequency (kHz)")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _plots(result, models, out: Path, cfg):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -402,13 +414,7 @@ def _plots(result, models, theory_sig, t_th, out: Path, cfg):
     for m in models:
         ax.plot(f, m["velocities_m_s"], "o-" if m["stiffness_source"] == "calibrated" else "s:",
                 ms=4, label=f"DEM {m['spacing_over_radius']:.3g}R ({m['stiffness_source']})")
-    ax.set_xlabel("frequency (kHz)")
-    ax.set_ylabel("velocity (m/s)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    fig.savefig(out / "velocities.png", dpi=120)
-    plt.close(fig)
+    _finish(fig, ax, "velocity (m/s)", out / "velocities.png")
 
     show = [fq for fq in (50e3, 100e3, 150e3) if fq in cfg.frequencies] or list(cfg.frequencies[:3])
     fig, axes = plt.subplots(len(cfg.spacings), len(show), figsize=(3.3 * len(show), 1.9 * len(cfg.spacings)),
@@ -432,13 +438,7 @@ def _plots(result, models, theory_sig, t_th, out: Path, cfg):
     fig, ax = plt.subplots(figsize=(7, 3.6))
     for m in models:
         ax.plot(f, m["pcc"], "o-", ms=3, label=f"{m['spacing_over_radius']:.3g}R ({m['stiffness_source']})")
-    ax.set_xlabel("frequency (kHz)")
-    ax.set_ylabel("PCC of envelopes, DEM vs theory")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    fig.savefig(out / "pcc.png", dpi=120)
-    plt.close(fig)
+    _finish(fig, ax, "PCC of envelopes, DEM vs theory", out / "pcc.png")
 
     if result["spacing_search"]:
         fig, ax = plt.subplots(figsize=(6, 3.6))
