@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import mpmath
@@ -29,7 +30,7 @@ def test_from_speeds_rejects_impossible_speed_ratio():
 
 
 def test_frozen():
-    with pytest.raises(Exception):
+    with pytest.raises(dataclasses.FrozenInstanceError):
         PAPER_ROD.radius = 1.0
 
 

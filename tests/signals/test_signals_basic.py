@@ -1,7 +1,6 @@
 """signals: bad input first, then closed forms."""
 
 import math
-import warnings
 
 import numpy as np
 import pytest
