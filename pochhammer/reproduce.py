@@ -26,7 +26,7 @@ import numpy as np
 import dem
 import signals as sg
 
-from ._api import group_velocity
+from ._api import dispersion, group_velocity
 from ._progress import Progress
 from ._rod import PAPER_ROD, Rod
 
@@ -47,6 +47,8 @@ SPEED_RANGE_FRACTION = (0.6, 1.3)
 SEARCH_BRACKET = (0.5, 1.5)
 SEARCH_POINTS = 21
 SENSITIVITY = (-0.05, -0.03, -0.01, 0.01, 0.03, 0.05)
+#: Golden-section steps after the grid: the bracket (two grid steps) shrinks by 0.618 each.
+GOLDEN_STEPS = 10
 
 
 @dataclass(frozen=True)
@@ -186,15 +188,13 @@ def _rss_for(cfg, theory, s, kn):
     return sg.rss(np.asarray(v), theory), v
 
 
-def _spacing_search(cfg, theory, prog):
-    """RSS against spacing with K_n recalibrated at each d: a grid, then golden-section
-    refinement around the best grid point."""
+def _spacing_search(cfg, theory, prog, ex):
+    """RSS against spacing with K_n recalibrated at each d: a grid (through the executor),
+    then golden-section refinement around the best grid point."""
     grid = np.linspace(*SEARCH_BRACKET, SEARCH_POINTS)
     rows = []
-    for s in grid:
-        kn = dem.calibrate(cfg.rod, float(s), length=cfg.length).contact_stiffness
-        r, v = _rss_for(cfg, theory, float(s), kn)
-        rows.append((float(s), r, kn, v))
+    for row in ex.map(_search_task, [(cfg, theory, float(s)) for s in grid]):
+        rows.append(row)
         prog.advance()
     ok = [row for row in rows if math.isfinite(row[1])]
     best = min(ok, key=lambda row: row[1])
@@ -211,7 +211,7 @@ def _spacing_search(cfg, theory, prog):
 
     gr = (math.sqrt(5) - 1) / 2
     c, d = b - gr * (b - a), a + gr * (b - a)
-    for _ in range(12):
+    for _ in range(GOLDEN_STEPS):
         if f(c) < f(d):
             b, d = d, c
             c = b - gr * (b - a)
@@ -221,6 +221,82 @@ def _spacing_search(cfg, theory, prog):
         prog.advance()
     cand = min(list(cache.values()) + [best], key=lambda row: row[1])
     return rows, cand
+
+
+def _l01_wavenumber(rod, t):
+    """k(omega) of L(0,1) on the FFT grid theoretical_signal uses for the time base t,
+    traced once and looked up for every burst and model (the grid is the same)."""
+    from scipy import fft as sfft
+
+    m = sfft.next_fast_len(2 * t.size, real=True)
+    om = 2 * np.pi * sfft.rfftfreq(m, t[1] - t[0])
+    b1 = dispersion(rod, om / (2 * np.pi)).branch(1)
+    order = np.argsort(b1.frequency)
+    w_grid, k_grid = 2 * np.pi * b1.frequency[order], b1.wavenumber[order]
+    return lambda w: np.interp(w, w_grid, k_grid)  # exact at the grid's own frequencies
+
+
+def _search_task(args):
+    """RSS of a row at one spacing with K_n calibrated there (picklable)."""
+    cfg, theory, s = args
+    kn = dem.calibrate(cfg.rod, s, length=cfg.length).contact_stiffness
+    r, v = _rss_for(cfg, theory, s, kn)
+    return s, r, kn, v
+
+
+def _study_body(cfg, tasks, ex, prog, theory_cg, freqs):
+    """Models, theory, search and sensitivity (run_study's work between setup and output)."""
+    rod = cfg.rod
+    models = []
+    for res in ex.map(_model_task, tasks):
+        models.append(res)
+        prog.advance()
+    # theoretical signals on a coarser grid; the extractor run on them
+    t_th = np.arange(int(round(cfg.duration / THEORY_DT)) + 1) * THEORY_DT
+    k_of = _l01_wavenumber(rod, t_th)
+    theory_p2p = []
+    for f in freqs:
+        x = sg.theoretical_signal(rod, t_th, f, cfg.length, cycles=cfg.cycles, wavenumber=k_of)
+        r = sg.peak_to_peak_velocity(t_th, x, cfg.length, speed_range=_speed_range(rod.c_bar),
+                                     delay=cfg.cycles / (2 * f))
+        theory_p2p.append(r.velocity)
+        prog.advance()
+    for m in models:
+        m["frequencies_hz"] = list(map(float, freqs))
+        v = np.asarray(m["velocities_m_s"], dtype=float)
+        ok = np.isfinite(v)
+        # over every frequency (NaN, with a warning, if any velocity could not be
+        # measured), and over the measured ones only, with their count
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", sg.DegenerateSignalWarning)
+            m["rss"] = sg.rss(v, theory_cg)
+        m["rss_measured"] = sg.rss(v[ok], theory_cg[ok]) if ok.any() else math.nan
+        m["frequencies_measured"] = int(ok.sum())
+        step = int(round(THEORY_DT / cfg.dt))
+        m["pcc"] = []
+        for k, f in enumerate(freqs):
+            ref = sg.theoretical_signal(rod, t_th, f, m["travel_length"], cycles=cfg.cycles,
+                                        wavenumber=k_of)
+            m["pcc"].append(sg.pcc(sg.envelope(m["signals"][k][::step][:t_th.size]), sg.envelope(ref)))
+    optimum, search_rows, sensitivity, ranking = None, [], [], {}
+    if cfg.search:
+        search_rows, best = _spacing_search(cfg, theory_cg, prog, ex)
+        optimum = dict(spacing_over_radius=best[0], rss=best[1], contact_stiffness=best[2],
+                       velocities_m_s=list(map(float, best[3])))
+        calibrated = {m["spacing_over_radius"]: m["contact_stiffness"] for m in models
+                      if m["stiffness_source"] == "calibrated"}
+        for s in cfg.spacings:
+            kn = calibrated.get(s) or dem.calibrate(rod, s, length=cfg.length).contact_stiffness
+            for dlt in SENSITIVITY:
+                r, _ = _rss_for(cfg, theory_cg, s, kn * (1 + dlt))
+                sensitivity.append(dict(spacing_over_radius=s, youngs_modulus_change=dlt, rss=r))
+                prog.advance()
+        ranking = {}
+        for dlt in SENSITIVITY:
+            rows = sorted((x for x in sensitivity if x["youngs_modulus_change"] == dlt),
+                          key=lambda x: x["rss"])
+            ranking[f"{dlt:+.2f}"] = [x["spacing_over_radius"] for x in rows]
+    return models, theory_p2p, optimum, search_rows, sensitivity, ranking
 
 
 def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
@@ -235,60 +311,17 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
     freqs = np.asarray(cfg.frequencies)
     theory_cg = group_velocity(rod, freqs)
     tasks = [(rod, s, src, cfg, True) for s in cfg.spacings for src in cfg.sources]
-    n_search = (SEARCH_POINTS + 12) if cfg.search else 0
+    n_search = (SEARCH_POINTS + GOLDEN_STEPS) if cfg.search else 0
     total = len(tasks) + len(freqs) + n_search + (len(cfg.spacings) * len(SENSITIVITY) if cfg.search else 0)
     with Progress(total, "reproduce", enabled=progress) as prog:
         own = executor is None
         ex = make_executor() if own else executor
         try:
-            models = []
-            for res in ex.map(_model_task, tasks):
-                models.append(res)
-                prog.advance()
+            models = _study_body(cfg, tasks, ex, prog, theory_cg, freqs)
         finally:
             if own:
                 ex.shutdown()
-        # theoretical signals on a coarser grid; the extractor run on them
-        t_th = np.arange(int(round(cfg.duration / THEORY_DT)) + 1) * THEORY_DT
-        theory_p2p = []
-        for f in freqs:
-            x = sg.theoretical_signal(rod, t_th, f, cfg.length, cycles=cfg.cycles)
-            r = sg.peak_to_peak_velocity(t_th, x, cfg.length, speed_range=_speed_range(rod.c_bar),
-                                         delay=cfg.cycles / (2 * f))
-            theory_p2p.append(r.velocity)
-            prog.advance()
-        for m in models:
-            m["frequencies_hz"] = list(map(float, freqs))
-            v = np.asarray(m["velocities_m_s"], dtype=float)
-            ok = np.isfinite(v)
-            # over every frequency (NaN, with a warning, if any velocity could not be
-            # measured), and over the measured ones only, with their count
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", sg.DegenerateSignalWarning)
-                m["rss"] = sg.rss(v, theory_cg)
-            m["rss_measured"] = sg.rss(v[ok], theory_cg[ok]) if ok.any() else math.nan
-            m["frequencies_measured"] = int(ok.sum())
-            step = int(round(THEORY_DT / cfg.dt))
-            m["pcc"] = []
-            for k, f in enumerate(freqs):
-                ref = sg.theoretical_signal(rod, t_th, f, m["travel_length"], cycles=cfg.cycles)
-                m["pcc"].append(sg.pcc(sg.envelope(m["signals"][k][::step][:t_th.size]), sg.envelope(ref)))
-        optimum, search_rows, sensitivity, ranking = None, [], [], {}
-        if cfg.search:
-            search_rows, best = _spacing_search(cfg, theory_cg, prog)
-            optimum = dict(spacing_over_radius=best[0], rss=best[1], contact_stiffness=best[2],
-                           velocities_m_s=list(map(float, best[3])))
-            for s in cfg.spacings:
-                kn = dem.calibrate(rod, s, length=cfg.length).contact_stiffness
-                for dlt in SENSITIVITY:
-                    r, _ = _rss_for(cfg, theory_cg, s, kn * (1 + dlt))
-                    sensitivity.append(dict(spacing_over_radius=s, youngs_modulus_change=dlt, rss=r))
-                    prog.advance()
-            ranking = {}
-            for dlt in SENSITIVITY:
-                rows = sorted((x for x in sensitivity if x["youngs_modulus_change"] == dlt),
-                              key=lambda x: x["rss"])
-                ranking[f"{dlt:+.2f}"] = [x["spacing_over_radius"] for x in rows]
+        models, theory_p2p, optimum, search_rows, sensitivity, ranking = models
     result = dict(
         rod=dict(radius_m=rod.radius, density_kg_m3=rod.density, youngs_modulus_pa=rod.youngs_modulus,
                  poisson_ratio=rod.poisson_ratio, length_m=cfg.length),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+from scipy import fft as sfft
 from scipy import signal as sps
 
 __all__ = ["envelope", "pcc", "rss", "DegenerateSignalWarning"]
@@ -15,11 +16,19 @@ class DegenerateSignalWarning(UserWarning):
 
 
 def envelope(x, *, axis: int = -1):
-    """Magnitude of the analytic signal (Hilbert transform) along ``axis``."""
+    """Magnitude of the analytic signal (Hilbert transform) along ``axis``.
+
+    The transform runs on the signal zero-padded to a fast FFT length (a record of a
+    prime number of samples would otherwise cost a slow FFT); the padding only touches
+    the last few samples' envelope, as any finite record's end does.
+    """
     x = np.asarray(x, dtype=float)
-    if x.shape[axis] < 2:
-        raise ValueError(f"x has {x.shape[axis]} sample(s) along axis {axis}; need at least 2")
-    return np.abs(sps.hilbert(x, axis=axis))
+    n = x.shape[axis]
+    if n < 2:
+        raise ValueError(f"x has {n} sample(s) along axis {axis}; need at least 2")
+    m = sfft.next_fast_len(n, real=True)
+    z = sps.hilbert(x, N=m, axis=axis)
+    return np.abs(np.take(z, np.arange(n), axis=axis))
 
 
 def pcc(a, b) -> float:
