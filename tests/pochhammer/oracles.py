@@ -85,7 +85,12 @@ def root_mp(x0, w, r, dps=40):
     """Root in x of Eq. (1) at fixed w by mpmath.findroot (secant), from x0."""
     with mpmath.workdps(dps):
         f = lambda x: _real_eq1(x, w, r)  # noqa: E731
-        return mpmath.findroot(f, mpmath.mpf(x0), tol=mpmath.mpf(10) ** (-dps + 5))
+        x = mpmath.findroot(f, mpmath.mpf(x0), verify=False)
+        # verify here, relative to the slope (Eq. (1)'s values scale like w^4)
+        step = f(x) / mpmath.diff(f, x)
+        if not abs(step) <= mpmath.mpf(10) ** (-dps + 8) * abs(x):
+            raise ValueError(f"mpmath root at x={x} not converged (Newton step {step})")
+        return x
 
 
 def group_mp(x, w, r, dps=40):
