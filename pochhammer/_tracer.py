@@ -42,8 +42,9 @@ INCLUDE_FACTOR = 1.25
 #: For |nu| below this the exact nu = 0 factorisation is traced instead. Near nu = 0 the
 #: plane-wave line omega = c_p k crosses the other branches with gaps of order nu; below
 #: about 3e-14 they cannot be told apart in double precision, while the roots of the
-#: nu = 0 form differ from the true ones by O(nu) relative, far below RTOL.
-NU_ZERO_TOL = 1e-12
+#: nu = 0 form differ from the true ones by O(nu) relative (a backward error of about
+#: nu / 4), below RTOL. The general form is tested robust from 1e-13 up.
+NU_ZERO_TOL = 1e-13
 #: Iteration cap of every Newton iteration.
 MAX_ITER = 60
 #: mpmath polish: a root that moves by more than this relative amount is not trusted
