@@ -129,7 +129,30 @@ def _particle_steps(n=100_000, steps=2000):
     return n * steps / (time.perf_counter() - t)
 
 
-def run_dem_benchmark(*, json_path=None, repeats: int = 5, quick: bool = False, stream=None) -> dict:
+def _plot(result, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = result["dt_sweep"]
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    ax.loglog([r["warm_s"] for r in rows], [r["rel_error"] for r in rows], "o-",
+              label="direct integration, dt from 5e-8 s to 0.95 of the limit")
+    for r in rows:
+        ax.annotate(f"dt/limit = {r['dt_over_limit']:.2f}", (r["warm_s"], r["rel_error"]),
+                    fontsize=7, xytext=(4, 4), textcoords="offset points")
+    ax.set_xlabel("warm time of one 1.5 ms run (s)")
+    ax.set_ylabel("far-end velocity error vs exact modal solution")
+    ax.set_title("DEM: what accuracy costs (d = 1.03R, 100 kHz)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def run_dem_benchmark(*, json_path=None, plot_path=None, repeats: int = 5, quick: bool = False,
+                      stream=None) -> dict:
     stream = stream if stream is not None else sys.stdout
     with Progress(4, "dem benchmark") as prog:
         rows, limit = _dt_sweep(max(1, min(repeats, 3)), quick)
@@ -163,4 +186,7 @@ def run_dem_benchmark(*, json_path=None, repeats: int = 5, quick: bool = False, 
         with open(json_path, "w") as fh:
             json.dump(result, fh, indent=1)
         print(f"wrote {json_path}", file=stream)
+    if plot_path:
+        _plot(result, plot_path)
+        print(f"wrote {plot_path}", file=stream)
     return result

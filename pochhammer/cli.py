@@ -107,8 +107,8 @@ def _build_parser() -> argparse.ArgumentParser:
                                    "reference versus warm time.")
     b.add_argument("target", choices=("tracer", "dem"), help="what to benchmark")
     b.add_argument("--json", metavar="FILE", help="write the table as JSON")
-    b.add_argument("--plot", metavar="FILE.png", default="bench_tracer.png",
-                   help="error-versus-time plot (default %(default)s)")
+    b.add_argument("--plot", metavar="FILE.png", default=None,
+                   help="error-versus-time plot (default bench_TARGET.png)")
     b.add_argument("--repeats", type=int, default=5, help="timed runs per row; the median is quoted (default %(default)s)")
     b.add_argument("--quick", action="store_true", help="fewer rows and a cheaper reference (smoke test)")
     b.set_defaults(func=_cmd_bench)
@@ -226,11 +226,12 @@ def _cmd_bench(args) -> int:
         raise ValueError(f"--repeats={args.repeats} must be >= 1")
     if args.target == "dem":
         from dem.bench import run_dem_benchmark
-        run_dem_benchmark(json_path=args.json, repeats=args.repeats, quick=args.quick)
+        run_dem_benchmark(json_path=args.json, plot_path=args.plot or "bench_dem.png",
+                          repeats=args.repeats, quick=args.quick)
         return 0
     from .bench import run_tracer_benchmark
-    run_tracer_benchmark(json_path=args.json, plot_path=args.plot, repeats=args.repeats,
-                         quick=args.quick)
+    run_tracer_benchmark(json_path=args.json, plot_path=args.plot or "bench_tracer.png",
+                         repeats=args.repeats, quick=args.quick)
     return 0
 
 
