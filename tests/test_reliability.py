@@ -71,3 +71,20 @@ def test_failed_study_leaves_nothing_in_the_output_folder(tmp_path, monkeypatch)
     with pytest.raises(RuntimeError, match="plotting failed"):
         rp.run_study(cfg, tmp_path / "out", executor=rp.SerialExecutor(), progress=False)
     assert list((tmp_path / "out").iterdir()) == []
+
+
+@pytest.mark.parametrize("call,parts", [
+    (lambda: ph.Rod(radius=-2.0, density=1.0, youngs_modulus=1.0, poisson_ratio=0.3), ("radius", "-2.0", "> 0")),
+    (lambda: ph.dispersion(ROD, [1e3], rtol=-1e-3), ("rtol", "-0.001", "> 0")),
+    (lambda: ph.cutoff_frequencies(ROD, -3), ("count", "-3", ">= 1")),
+    (lambda: dem.Damping(local=1.5), ("local", "1.5", "0 <= local < 1")),
+    (lambda: dem.simulate(_row(), duration=-1.0), ("duration", "-1.0", "> 0")),
+    (lambda: dem.row_geometry(ROD, 2.5), ("spacing_over_radius", "2.5", "< 2")),
+    (lambda: __import__("signals").tone_burst([0.0], 1e5, cycles=0), ("cycles", "0", ">= 1")),
+    (lambda: rp.StudyConfig(stiffness="x"), ("stiffness", "'x'", "'published'")),
+])
+def test_errors_name_parameter_value_and_what_is_allowed(call, parts):
+    with pytest.raises(ValueError) as e:
+        call()
+    for part in parts:
+        assert part in str(e.value), (part, str(e.value))
