@@ -178,9 +178,11 @@ def run_dem_benchmark(*, json_path=None, plot_path=None, repeats: int = 5, quick
         print(f"{r['dt_s']:10.3g} {r['dt_over_limit']:9.3f} {r['steps']:7d} {r['rel_error']:9.2e} "
               f"{1e3 * r['warm_s']:9.2f}", file=stream)
     ss = result["study_sweep"]
+    direct = ("skipped (--quick)" if math.isnan(ss["direct_warm_s"])
+              else f"{ss['direct_warm_s']:.2f} s warm")
     print(f"study sweep, 44 runs x 1.5 ms at dt = 5e-8 s: {1e3 * ss['warm_s']:.1f} ms warm "
           f"(impulse response + convolution), {ss['cold_s']:.2f} s cold; direct integration "
-          f"{ss['direct_warm_s']:.2f} s warm; the two agree to {agree:.1e}", file=stream)
+          f"{direct}; the two agree to {agree:.1e}", file=stream)
     print(f"particle-steps per second (1e5 particles, axial-linear kernel): {pps:.3g}", file=stream)
     if json_path:
         with open(json_path, "w") as fh:
