@@ -11,10 +11,8 @@
 
 from __future__ import annotations
 
-import json
 import math
 import os
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -23,6 +21,7 @@ import time
 import numpy as np
 
 from pochhammer import PAPER_ROD
+from pochhammer._benchutil import finish_loglog, median_warm, write_outputs
 from pochhammer._progress import Progress
 
 from ._engine import critical_timestep, impulse_responses, linear_response, modal_response, simulate
@@ -38,13 +37,7 @@ STUDY_FREQUENCIES = tuple(np.arange(50e3, 150e3 + 1, 10e3))
 
 
 def _median(fn, repeats):
-    fn()
-    ts = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
-    return statistics.median(ts)
+    return median_warm(fn, repeats)[0]
 
 
 def study_sweep(method: str = "convolution", *, dt: float = STUDY_DT,
@@ -141,14 +134,9 @@ def _plot(result, path):
     for r in rows:
         ax.annotate(f"dt/limit = {r['dt_over_limit']:.2f}", (r["warm_s"], r["rel_error"]),
                     fontsize=7, xytext=(4, 4), textcoords="offset points")
-    ax.set_xlabel("warm time of one 1.5 ms run (s)")
-    ax.set_ylabel("far-end velocity error vs exact modal solution")
-    ax.set_title("DEM: what accuracy costs (d = 1.03R, 100 kHz)")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    finish_loglog(fig, ax, xlabel="warm time of one 1.5 ms run (s)",
+                  ylabel="far-end velocity error vs exact modal solution",
+                  title="DEM: what accuracy costs (d = 1.03R, 100 kHz)", path=path)
 
 
 def run_dem_benchmark(*, json_path=None, plot_path=None, repeats: int = 5, quick: bool = False,
@@ -184,11 +172,5 @@ def run_dem_benchmark(*, json_path=None, plot_path=None, repeats: int = 5, quick
           f"(impulse response + convolution), {ss['cold_s']:.2f} s cold; direct integration "
           f"{direct}; the two agree to {agree:.1e}", file=stream)
     print(f"particle-steps per second (1e5 particles, axial-linear kernel): {pps:.3g}", file=stream)
-    if json_path:
-        with open(json_path, "w") as fh:
-            json.dump(result, fh, indent=1)
-        print(f"wrote {json_path}", file=stream)
-    if plot_path:
-        _plot(result, plot_path)
-        print(f"wrote {plot_path}", file=stream)
+    write_outputs(result, _plot, json_path=json_path, plot_path=plot_path, stream=stream)
     return result

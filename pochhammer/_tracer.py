@@ -16,6 +16,7 @@ from scipy.optimize import brentq
 from . import _kernels as K
 from ._bessel_table import bessel_table
 from ._determinant import combine
+from ._progress import Progress
 from ._validation import as_float_array, require_positive
 
 __all__ = ["TracerError", "RTOL", "NEWTON_TOL", "PREDICTOR_TOL", "GAP_FRACTION",
@@ -269,9 +270,11 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
                                                            conv, res)
     wq = w[query]
     if precision == "mpmath":
-        for i in range(x.size):
-            if x[i] > 0.0:  # a root at k = 0 is exact already (cutoff or omega = 0)
-                x[i], slope[i], conv[i], res[i] = _mp_polish(x[i], wq[i], r, int(dps))
+        with Progress(x.size, f"mpmath polish ({dps} digits)") as prog:
+            for i in range(x.size):
+                if x[i] > 0.0:  # a root at k = 0 is exact already (cutoff or omega = 0)
+                    x[i], slope[i], conv[i], res[i] = _mp_polish(x[i], wq[i], r, int(dps))
+                prog.advance()
     if strict and not conv.all():
         i = int(np.flatnonzero(~conv)[0])
         raise TracerError(f"root of L(0,{mode[i] + 1}) did not converge at omega a/c_s = "

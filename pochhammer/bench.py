@@ -15,19 +15,17 @@ new process, with and without the Numba cache) are measured in subprocesses.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import platform
-import statistics
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 from scipy.optimize import brentq
 
+from ._benchutil import finish_loglog, median_warm, write_outputs
 from ._determinant import scaled_value
 from ._progress import Progress
 from ._rod import PAPER_ROD
@@ -99,16 +97,6 @@ def _errors(x, s, w, ref):
     return err_k, err_vp, err_vg
 
 
-def _timed(fn, repeats):
-    fn()  # warm: compiled and loaded
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), out
-
-
 def _cold_times(quick: bool) -> dict:
     """First W2 call in a new process: compiling (empty Numba cache) and from the cache."""
     code = ("import time,numpy as np;t=time.perf_counter();"
@@ -142,7 +130,7 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
         for name, (r, w, l01) in loads.items():
             ref = refs[name]
             for rtol in TOLERANCES:
-                t, roots = _timed(lambda: solve_roots(r, w, rtol=rtol), repeats)
+                t, roots = median_warm(lambda: solve_roots(r, w, rtol=rtol), repeats)
                 sel = roots.mode == 1 if l01 else np.ones(roots.x.size, bool)
                 complete = bool(sel.sum() == ref[2].size and np.array_equal(roots.mode[sel], ref[1]))
                 rows.append(dict(workload=name, method="tracer", setting=f"rtol={rtol:g}",
@@ -152,7 +140,7 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
                 prog.advance()
             for dps in dps_list:
                 reps = 1 if name == "W2" else min(repeats, 3)
-                t, roots = _timed(lambda: solve_roots(r, w, precision="mpmath", dps=dps), reps)
+                t, roots = median_warm(lambda: solve_roots(r, w, precision="mpmath", dps=dps), reps)
                 sel = roots.mode == 1 if l01 else np.ones(roots.x.size, bool)
                 rows.append(dict(workload=name, method="tracer+mpmath", setting=f"dps={dps}",
                                  roots=int(sel.sum()), complete=True,
@@ -160,7 +148,7 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
                                  warm_s=t, runs=reps))
                 prog.advance()
         r, w, _ = loads["W2"]
-        t, (qp, xp) = _timed(lambda: plain_scipy_roots(r, w), max(1, min(repeats, 3)))
+        t, (qp, xp) = median_warm(lambda: plain_scipy_roots(r, w), max(1, min(repeats, 3)))
         ref = refs["W2"]
         # match every reference root to the plain root of the same frequency nearest to it
         err = 0.0
@@ -186,13 +174,7 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
                   machine=dict(python=platform.python_version(), cpu_count=os.cpu_count(),
                                platform=platform.platform()), quick=quick)
     _print_table(result, stream)
-    if json_path:
-        with open(json_path, "w") as fh:
-            json.dump(result, fh, indent=1)
-        print(f"wrote {json_path}", file=stream)
-    if plot_path:
-        _plot(result, plot_path)
-        print(f"wrote {plot_path}", file=stream)
+    write_outputs(result, _plot, json_path=json_path, plot_path=plot_path, stream=stream)
     return result
 
 
@@ -226,11 +208,5 @@ def _plot(result, path):
             if pts:
                 t, e = zip(*pts)
                 ax.loglog(t, e, mk, label=f"{wl} {method}")
-    ax.set_xlabel("warm time per workload (s)")
-    ax.set_ylabel("max relative error of k")
-    ax.set_title("What accuracy costs: tracer vs mpmath vs plain SciPy")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    finish_loglog(fig, ax, xlabel="warm time per workload (s)", ylabel="max relative error of k",
+                  title="What accuracy costs: tracer vs mpmath vs plain SciPy", path=path)
