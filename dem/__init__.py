@@ -8,7 +8,8 @@ exact paths: impulse response + convolution, and modal superposition.
 
 from ._effects import Damping, Friction, Gravity, OverlapRemoval, ShearSpring, StrengthLimits
 from ._engine import (DEFAULT_DT_FRACTION, DEMError, SimulationResult, critical_timestep,
-                      impulse_responses, linear_response, modal_response, omega_max, resolve_dt,
+                      impulse_responses, linear_response, modal_response, modal_signals, omega_max,
+                      resolve_dt,
                       simulate)
 from ._scene import (ForceHistory, GeometricContact, InteractionRange, NearestNeighbours,
                      NormalSpring, Particles, Scene, Sensor)
@@ -21,7 +22,7 @@ __all__ = [
     "ForceHistory", "Sensor", "Scene",
     "OverlapRemoval", "ShearSpring", "StrengthLimits", "Friction", "Damping", "Gravity",
     "simulate", "SimulationResult", "critical_timestep", "omega_max", "DEFAULT_DT_FRACTION",
-    "impulse_responses", "linear_response", "modal_response", "DEMError",
+    "impulse_responses", "linear_response", "modal_response", "modal_signals", "DEMError",
     "study_row", "row_geometry", "tensile_test", "TensileTest", "calibrate", "Calibration",
     "long_wave_modulus", "properties_table", "PUBLISHED_CONTACT_MODULUS", "STUDY_SPACINGS",
     "STUDY_LENGTH", "tone_burst_force", "resolve_dt",

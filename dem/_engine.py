@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,7 +20,7 @@ from ._scene import Scene
 
 __all__ = ["DEFAULT_DT_FRACTION", "critical_timestep", "resolve_dt", "simulate",
            "SimulationResult", "DEMError", "linear_response", "impulse_responses",
-           "modal_response"]
+           "modal_response", "modal_signals"]
 
 #: dt=None means this fraction of the stability limit 2/omega_max.
 DEFAULT_DT_FRACTION = 0.5
@@ -295,6 +296,47 @@ def linear_response(h0, h, forces):
         y += f[0][None, :, None] * h0[:, None, :]
     y = np.moveaxis(y, 1, 0)
     return y[0] if single else y
+
+
+def modal_signals(scene: Scene, particle: int, sensor_particle: int, forces, dt: float):
+    """Exact displacement and velocity (m, m/s) at ``sensor_particle`` of a linear chain,
+    for an axial force on ``particle`` given at t_n = n dt and linear between samples.
+
+    Modal superposition with an exact per-step propagator (``modal_propagate``): no
+    stability limit and no accumulating phase error, unlike velocity Verlet; the only
+    approximation is the linear interpolation of the force. Axial linear scenes only.
+    """
+    if not scene.is_linear:
+        raise ValueError("modal_signals needs a linear scene (normal springs and OverlapRemoval only)")
+    n = scene.particles.count
+    for name, idx in (("particle", particle), ("sensor_particle", sensor_particle)):
+        if not 0 <= idx < n:
+            raise ValueError(f"{name}={idx} does not exist (the scene has particles 0..{n - 1})")
+    dt = require_positive("dt", dt)
+    f = np.ascontiguousarray(forces, dtype=float)
+    if f.ndim != 1 or f.size < 2:
+        raise ValueError(f"forces must be a 1-D sequence of at least 2 samples, got shape {f.shape}")
+    w, modes = _modal_basis(scene)
+    u = np.empty(f.size)
+    v = np.empty(f.size)
+    K.modal_propagate(w, modes[particle], modes[sensor_particle], f, dt, u, v)
+    return u, v
+
+
+_MODAL_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _modal_basis(scene: Scene):
+    """Modal angular frequencies (rad/s; the rigid mode set to 0) and mass-normalised mode
+    shapes M^-1/2 phi (rows: particles), computed once per scene (scenes are frozen)."""
+    if scene not in _MODAL_CACHE:
+        Kmat, m = _stiffness_matrix(scene)
+        s = 1.0 / np.sqrt(m)
+        lam, phi = linalg.eigh(Kmat * s[:, None] * s[None, :])
+        w = np.sqrt(np.clip(lam, 0.0, None))
+        w[w < 1e-9 * w.max()] = 0.0
+        _MODAL_CACHE[scene] = (w, np.ascontiguousarray(phi * s[:, None]))
+    return _MODAL_CACHE[scene]
 
 
 def modal_response(scene: Scene, particle: int, sensor_particle: int, times, burst_integrals):

@@ -2,7 +2,8 @@
 
 - dt sweep: the study's row (d = 1.03R, published stiffness), a 100 kHz burst, the
   far-end velocity over 1.5 ms against the exact modal solution; error and warm time for
-  dt from the study's 5e-8 s up to 0.95 of the stability limit, for direct integration.
+  dt from the study's 5e-8 s up to 0.95 of the stability limit, for velocity Verlet, and
+  for the exact modal propagator (``modal_signals``), which has no stability limit.
 - the study's sweep (4 spacings x 11 frequencies x 1.5 ms at dt = 5e-8 s): direct
   integration of all 44 runs, and the exact LTI path (one impulse response per spacing,
   FFT convolution per frequency); cold (new process, empty Numba cache) and warm.
@@ -24,7 +25,8 @@ from pochhammer import PAPER_ROD
 from pochhammer._benchutil import finish_loglog, median_warm, write_outputs
 from pochhammer._progress import Progress
 
-from ._engine import critical_timestep, impulse_responses, linear_response, modal_response, simulate
+from ._engine import (critical_timestep, impulse_responses, linear_response, modal_response,
+                      modal_signals, simulate)
 from ._scene import Particles, NearestNeighbours, NormalSpring, Scene, Sensor
 from ._effects import OverlapRemoval
 from ._study import PUBLISHED_CONTACT_MODULUS, STUDY_SPACINGS, study_row, tone_burst_force
@@ -97,7 +99,21 @@ def _dt_sweep(repeats, quick):
         _, v = modal_response(sc, 0, n - 1, res.times[after], integrals)
         err = float(np.max(np.abs(res.signal(0)[after] - v)) / np.max(np.abs(v)))
         t = _median(lambda: simulate(sc, duration=STUDY_DURATION, dt=dt), repeats)
-        rows.append(dict(dt_s=dt, dt_over_limit=fr, steps=res.steps, rel_error=err, warm_s=t))
+        rows.append(dict(method="verlet", dt_s=dt, dt_over_limit=fr, steps=res.steps, rel_error=err,
+                         warm_s=t))
+    # the exact modal propagator: no stability limit, no phase error (force interpolation only)
+    for fr in ([STUDY_DT / limit, 0.3, 0.95, 2.0] if not quick else [0.3, 2.0]):
+        dt = fr * limit
+        steps = int(math.ceil(STUDY_DURATION / dt - 1e-9))
+        tt = np.arange(steps + 1) * dt
+        force = tone_burst(tt, f)
+        _, vm = modal_signals(scene, 0, n - 1, force, dt)
+        after = tt > 1.01 * T
+        _, v = modal_response(scene, 0, n - 1, tt[after], integrals)
+        err = float(np.max(np.abs(vm[after] - v)) / np.max(np.abs(v)))
+        t = _median(lambda: modal_signals(scene, 0, n - 1, force, dt), repeats)
+        rows.append(dict(method="modal", dt_s=dt, dt_over_limit=fr, steps=steps, rel_error=err,
+                         warm_s=t))
     return rows, limit
 
 
@@ -127,11 +143,12 @@ def _plot(result, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = result["dt_sweep"]
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
-    ax.loglog([r["warm_s"] for r in rows], [r["rel_error"] for r in rows], "o-",
-              label="direct integration, dt from 5e-8 s to 0.95 of the limit")
-    for r in rows:
+    for method, label in (("verlet", "velocity Verlet, dt from 5e-8 s to 0.95 of the limit"),
+                          ("modal", "exact modal propagator (no stability limit)")):
+        rows = [r for r in result["dt_sweep"] if r.get("method", "verlet") == method]
+        ax.loglog([r["warm_s"] for r in rows], [r["rel_error"] for r in rows], "o-", label=label)
+    for r in result["dt_sweep"]:
         ax.annotate(f"dt/limit = {r['dt_over_limit']:.2f}", (r["warm_s"], r["rel_error"]),
                     fontsize=7, xytext=(4, 4), textcoords="offset points")
     finish_loglog(fig, ax, xlabel="warm time of one 1.5 ms run (s)",
@@ -161,10 +178,11 @@ def run_dem_benchmark(*, json_path=None, plot_path=None, repeats: int = 5, quick
                                "direct_warm_s": direct_warm, "convolution_vs_direct_rel_diff": agree},
                   particle_steps_per_s=pps, quick=quick)
     print(f"stability limit (d = 1.03R, published E_c): {limit:.4g} s", file=stream)
-    print(f"{'dt_s':>10} {'dt/limit':>9} {'steps':>7} {'rel_err':>9} {'warm_ms':>9}", file=stream)
+    print(f"{'method':>7} {'dt_s':>10} {'dt/limit':>9} {'steps':>7} {'rel_err':>9} {'warm_ms':>9}",
+          file=stream)
     for r in rows:
-        print(f"{r['dt_s']:10.3g} {r['dt_over_limit']:9.3f} {r['steps']:7d} {r['rel_error']:9.2e} "
-              f"{1e3 * r['warm_s']:9.2f}", file=stream)
+        print(f"{r['method']:>7} {r['dt_s']:10.3g} {r['dt_over_limit']:9.3f} {r['steps']:7d} "
+              f"{r['rel_error']:9.2e} {1e3 * r['warm_s']:9.2f}", file=stream)
     ss = result["study_sweep"]
     direct = ("skipped (--quick)" if math.isnan(ss["direct_warm_s"])
               else f"{ss['direct_warm_s']:.2f} s warm")

@@ -143,3 +143,52 @@ def test_study_scene_conserves_energy_over_the_studys_1p5_ms():
     after = res.times > 5 / 100e3 + dt
     sh = shadow[after]
     assert (sh.max() - sh.min()) / sh.mean() < 1e-10
+
+
+def test_modal_propagator_is_exact_but_for_force_interpolation():
+    """modal_signals has no stability limit and no phase error: its error against the exact
+    continuous solution is the linear interpolation of the force, O(dt^2), even at steps
+    far above Verlet's limit."""
+    n = 40
+    scene = chain(n, (dem.Sensor(n - 1, "velocity"),))
+    limit = dem.critical_timestep(scene)
+    T = 5 / FREQ
+    errs = []
+    for frac in (2.0, 1.0, 0.5, 0.25):  # from twice the Verlet limit down
+        dt = frac * limit
+        t = np.arange(int(4 * T / dt) + 1) * dt
+        u, v = dem.modal_signals(scene, 0, n - 1, tone_burst(t, FREQ), dt)
+        after = t > 1.01 * T
+        u_ref, v_ref = dem.modal_response(scene, 0, n - 1, t[after], burst_integrals(FREQ))
+        errs.append(np.max(np.abs(v[after] - v_ref)) / np.max(np.abs(v_ref)))
+    assert errs[0] < 0.5  # stable and close at twice Verlet's limit, where Verlet explodes
+    assert errs[1] / errs[2] == pytest.approx(4.0, rel=0.1)
+    assert errs[2] / errs[3] == pytest.approx(4.0, rel=0.1)
+
+
+def test_modal_propagator_is_exact_for_a_piecewise_linear_force():
+    """A force that is linear between samples is propagated exactly: halving dt with the
+    same piecewise-linear force (midpoints interpolated) changes nothing but round-off."""
+    n = 20
+    scene = chain(n, (dem.Sensor(n - 1),))
+    dt = 0.7 * dem.critical_timestep(scene)
+    rng = np.random.default_rng(2)
+    f = np.concatenate([[0.0], rng.normal(size=200)])
+    u1, v1 = dem.modal_signals(scene, 0, n - 1, f, dt)
+    fine = np.interp(np.arange(2 * f.size - 1) * dt / 2, np.arange(f.size) * dt, f)
+    u2, v2 = dem.modal_signals(scene, 0, n - 1, fine, dt / 2)
+    assert np.max(np.abs(u2[::2] - u1)) <= 1e-10 * np.max(np.abs(u1))
+    assert np.max(np.abs(v2[::2] - v1)) <= 1e-10 * np.max(np.abs(v1))
+
+
+def test_modal_signals_bad_input():
+    scene = chain(10, (dem.Sensor(9),))
+    with pytest.raises(ValueError, match="sensor_particle"):
+        dem.modal_signals(scene, 0, 10, np.zeros(5), 1e-6)
+    with pytest.raises(ValueError, match="forces"):
+        dem.modal_signals(scene, 0, 9, np.zeros((5, 2)), 1e-6)
+    with pytest.raises(ValueError, match="dt"):
+        dem.modal_signals(scene, 0, 9, np.zeros(5), 0.0)
+    shear = scene.with_(effects=(dem.OverlapRemoval(), dem.ShearSpring(0.2)))
+    with pytest.raises(ValueError, match="linear scene"):
+        dem.modal_signals(shear, 0, 9, np.zeros(5), 1e-6)
