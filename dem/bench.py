@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -29,7 +30,7 @@ from ._engine import (critical_timestep, impulse_responses, linear_response, mod
                       modal_signals, simulate)
 from ._scene import Particles, NearestNeighbours, NormalSpring, Scene, Sensor
 from ._effects import OverlapRemoval
-from ._study import PUBLISHED_CONTACT_MODULUS, STUDY_SPACINGS, study_row, tone_burst_force
+from ._study import PUBLISHED_CONTACT_MODULUS, STUDY_SPACINGS, row_geometry, study_row, tone_burst_force
 
 __all__ = ["run_dem_benchmark", "study_sweep"]
 
@@ -126,6 +127,49 @@ def _cold_sweep_time():
     return float(p.stdout.strip().splitlines()[-1])
 
 
+_YADE_SCRIPT = """
+import time
+R = {R!r}; d = {d!r}; N = {N}; rho_p = {rho!r}; Ec = {Ec!r}
+O.materials.append(CohFrictMat(young=Ec, poisson=0.3, density=rho_p, frictionAngle=0,
+                               normalCohesion=1e20, shearCohesion=1e20, momentRotationLaw=False))
+for i in range(N):
+    O.bodies.append(sphere((i * d, 0, 0), R))
+O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
+             InteractionLoop([Ig2_Sphere_Sphere_ScGeom6D()],
+                             [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True)],
+                             [Law2_ScGeom6D_CohFrictPhys_CohesionMoment()]),
+             NewtonIntegrator(damping=0.0)]
+O.dt = {dt!r}
+O.run(1, True)
+t = time.time()
+O.run({steps}, True)
+print("YADE_SECONDS", time.time() - t)
+"""
+
+
+def _yade_seconds_per_run():
+    """Wall time of one study run (d = 1.03R, 1.5 ms at dt = 5e-8 s) in Yade, the code the
+    study used, if ``yade`` is on the PATH (Debian package); None otherwise. A timing peer
+    only: its contact set and law are Yade's cohesive-frictional ones, not checked here."""
+    exe = shutil.which("yade")
+    if exe is None:
+        return None
+    g = row_geometry(PAPER_ROD, 1.03)
+    script = _YADE_SCRIPT.format(R=g.radius, d=g.spacing, N=g.particle_count, rho=g.particle_density,
+                                 Ec=PUBLISHED_CONTACT_MODULUS[1.03], dt=STUDY_DT,
+                                 steps=int(round(STUDY_DURATION / STUDY_DT)))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "chain.py")
+        with open(path, "w") as fh:
+            fh.write(script)
+        p = subprocess.run([exe, "-n", "-x", path], capture_output=True, text=True, cwd=tmp,
+                           timeout=600)
+    for line in p.stdout.splitlines():
+        if line.startswith("YADE_SECONDS"):
+            return float(line.split()[1])
+    return None
+
+
 def _particle_steps(n=100_000, steps=2000):
     p = Particles(np.arange(n) * 1.0, np.full(n, 0.52), np.ones(n))
     scene = Scene(p, NearestNeighbours(1.5), NormalSpring(stiffness=1.0), effects=(OverlapRemoval(),),
@@ -171,12 +215,13 @@ def run_dem_benchmark(*, json_path=None, plot_path=None, repeats: int = 5, quick
         prog.advance()
         cold = _cold_sweep_time()
         pps = _particle_steps(steps=200 if quick else 2000)
+        yade = None if quick else _yade_seconds_per_run()
         prog.advance()
     result = dict(dt_sweep=rows, stability_limit_s=limit,
                   study_sweep={"runs": 4 * len(STUDY_FREQUENCIES), "cold_s": cold, "warm_s": conv_warm,
                                "method": "impulse response + FFT convolution (exact for the integrator)",
                                "direct_warm_s": direct_warm, "convolution_vs_direct_rel_diff": agree},
-                  particle_steps_per_s=pps, quick=quick)
+                  particle_steps_per_s=pps, yade_seconds_per_run=yade, quick=quick)
     print(f"stability limit (d = 1.03R, published E_c): {limit:.4g} s", file=stream)
     print(f"{'method':>7} {'dt_s':>10} {'dt/limit':>9} {'steps':>7} {'rel_err':>9} {'warm_ms':>9}",
           file=stream)
@@ -190,5 +235,8 @@ def run_dem_benchmark(*, json_path=None, plot_path=None, repeats: int = 5, quick
           f"(impulse response + convolution), {ss['cold_s']:.2f} s cold; direct integration "
           f"{direct}; the two agree to {agree:.1e}", file=stream)
     print(f"particle-steps per second (1e5 particles, axial-linear kernel): {pps:.3g}", file=stream)
+    if yade is not None:
+        print(f"Yade (the study's code, same row, one run): {yade:.2f} s, so about "
+              f"{44 * yade:.0f} s for the 44-run sweep", file=stream)
     write_outputs(result, _plot, json_path=json_path, plot_path=plot_path, stream=stream)
     return result
