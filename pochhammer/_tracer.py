@@ -123,13 +123,13 @@ def _trace(r: float, w_max: float, *, rtol: float):
         w_start = np.concatenate([[0.0], cut])
         slope_start = np.zeros_like(w_start)
         slope_start[0] = math.sqrt(2.0 * (1.0 + nu))  # c_0/c_s: L(0,1) leaves the origin at c_0
-    # L(0,1) phase speed stays above ~0.8 c_s * (c_R/c_s) >= 0.7 c_s, so every branch has
-    # left [0, w_drop] well before x_cap.
     if w_start.size == 0:  # nu = 0 below the first cutoff: only the plane-wave line
         empty = np.empty(0)
         return _Branches(r, w_max, empty, empty, empty, np.zeros(1, dtype=np.int64),
                          np.concatenate([[0.0], cut])), bessel_table(1.0)
     w_drop = w_max * (1.0 + 1e-12) + 1e-12
+    # L(0,1) phase speed stays above ~0.8 c_R >= 0.7 c_s, so every branch has left
+    # [0, w_drop] well before x_cap; reaching it is reported as a failure, not hidden.
     x_cap = 2.0 * w_inc / 0.7 + 2.0
     tab = bessel_table(1.5 * max(x_cap, w_inc) + 4.0)
     cap = 4096 + int(200 * w_inc)
@@ -150,8 +150,8 @@ def _trace(r: float, w_max: float, *, rtol: float):
         bx, bw, bs, ok = K.branch_nodes(xs, W[:, b], S[:, b], int(end[b]), r, form, tab, rtol,
                                         NEWTON_TOL, MAX_ITER)
         if not ok:
-            raise TracerError(f"could not locate the zero-group-velocity point of L(0,{b + 1})"
-                              f" near x = k a = {bx[0]:.6g}")
+            raise TracerError(f"could not locate a zero-group-velocity point of traced branch {b + 1}"
+                              f" (starting at omega a/c_s = {w_start[b]:.6g}) within k a <= {bx[-1]:.6g}")
         nx.append(bx)
         nw.append(bw)
         ns.append(bs)
@@ -162,7 +162,7 @@ def _trace(r: float, w_max: float, *, rtol: float):
 
 @dataclass(frozen=True)
 class Roots:
-    """Every root at a set of frequencies (dimensionless and in SI units).
+    """Every root at a set of dimensionless frequencies.
 
     One entry per root: ``query`` (index into the frequencies asked for), ``mode``
     (n of L(0,n)), ``x`` (k a), ``w`` (omega a / c_s), ``slope`` (dw/dx = c_g/c_s),
