@@ -15,7 +15,8 @@ from ._scene import (ForceHistory, GeometricContact, InteractionRange, NearestNe
                      NormalSpring, Particles, Scene, Sensor)
 from ._study import (PUBLISHED_CONTACT_MODULUS, STUDY_LENGTH, STUDY_SPACINGS, Calibration,
                      TensileTest, calibrate, long_wave_modulus, properties_table, row_geometry,
-                     study_row, tensile_test, tone_burst_force)
+                     study_row, tensile_test, tone_burst_force, burst_forces, burst_response,
+                     model_stiffness, STIFFNESS_SOURCES)
 
 __all__ = [
     "Particles", "NearestNeighbours", "InteractionRange", "GeometricContact", "NormalSpring",
@@ -25,5 +26,6 @@ __all__ = [
     "impulse_responses", "linear_response", "modal_response", "modal_signals", "DEMError",
     "study_row", "row_geometry", "tensile_test", "TensileTest", "calibrate", "Calibration",
     "long_wave_modulus", "properties_table", "PUBLISHED_CONTACT_MODULUS", "STUDY_SPACINGS",
-    "STUDY_LENGTH", "tone_burst_force", "resolve_dt",
+    "STUDY_LENGTH", "tone_burst_force", "resolve_dt", "burst_forces", "burst_response",
+    "model_stiffness", "STIFFNESS_SOURCES",
 ]

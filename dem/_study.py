@@ -16,12 +16,14 @@ from pochhammer import Rod
 from pochhammer._validation import require_positive
 
 from ._effects import Damping, OverlapRemoval
-from ._engine import _excitation_arrays, _run, _steps, resolve_dt
+from ._engine import (_excitation_arrays, _run, _steps, impulse_responses, linear_response,
+                      resolve_dt)
 from ._scene import ForceHistory, NearestNeighbours, NormalSpring, Particles, Scene, Sensor
 
 __all__ = ["STUDY_LENGTH", "STUDY_SPACINGS", "PUBLISHED_CONTACT_MODULUS", "StudyRow",
            "study_row", "row_geometry", "tensile_test", "TensileTest", "calibrate", "Calibration",
-           "long_wave_modulus", "properties_table", "tone_burst_force"]
+           "long_wave_modulus", "properties_table", "tone_burst_force", "burst_forces",
+           "burst_response", "model_stiffness", "STIFFNESS_SOURCES"]
 
 #: Rod length of the study, m.
 STUDY_LENGTH = 1.0
@@ -93,6 +95,28 @@ def tone_burst_force(particle: int, frequency: float, dt: float, *, cycles: int 
     dt = require_positive("dt", dt)
     t = np.arange(int(math.ceil(cycles / f / dt)) + 2) * dt
     return ForceHistory(particle, t, tone_burst(t, f, cycles=cycles, amplitude=amplitude), direction)
+
+
+def burst_forces(frequencies, dt: float, steps: int, *, cycles: int = 5) -> np.ndarray:
+    """Tone-burst force samples (N, unit amplitude) at t_n = n dt, n = 0..steps, one column
+    per frequency; each burst is evaluated only on its support (zero after)."""
+    from signals import tone_burst
+
+    dt = require_positive("dt", dt)
+    forces = np.zeros((steps + 1, len(frequencies)))
+    for k, f in enumerate(frequencies):
+        m = min(steps + 1, int(math.ceil(cycles / require_positive("frequency", f) / dt)) + 2)
+        forces[:m, k] = tone_burst(np.arange(m) * dt, f, cycles=cycles)
+    return forces
+
+
+def burst_response(scene: Scene, frequencies, *, dt: float, duration: float, cycles: int = 5):
+    """Sensor signals of a linear scene for a tone burst on particle 0 at each frequency:
+    (n_frequencies, steps + 1, n_sensors), by one impulse response and FFT convolution
+    (exact for the integrator). A burst is zero at t = 0, so no step-0 response is needed."""
+    steps = _steps(duration, dt)
+    _, h = impulse_responses(scene, 0, steps=steps, dt=dt, at_step_zero=False)
+    return linear_response(None, h, burst_forces(frequencies, dt, steps, cycles=cycles))
 
 
 def long_wave_modulus(contact_stiffness: float, spacing: float, radius: float) -> float:
@@ -209,24 +233,45 @@ def calibrate(rod: Rod, spacing_over_radius: float, *, target: float | None = No
                        f"in {max_iterations} tensile tests (last E_DEM={e:.6g} Pa)")
 
 
+STIFFNESS_SOURCES = ("published", "calibrated")
+
+
+def model_stiffness(rod: Rod, spacing_over_radius: float, source: str, *,
+                    length: float = STUDY_LENGTH, modulus: bool = True):
+    """K_n (N/m) of the study's row from a stiffness source, and its simulated E_DEM (Pa).
+
+    ``source`` "published": K_n = E_c R from :data:`PUBLISHED_CONTACT_MODULUS`;
+    "calibrated": K_n from :func:`calibrate`. E_DEM comes from a tensile test (for
+    "calibrated", the calibration's own); with ``modulus=False`` a published row's test is
+    skipped and None is returned in its place.
+    """
+    if source not in STIFFNESS_SOURCES:
+        raise ValueError(f"source={source!r} must be one of {STIFFNESS_SOURCES}")
+    if source == "calibrated":
+        cal = calibrate(rod, spacing_over_radius, length=length)
+        return cal.contact_stiffness, cal.youngs_modulus_dem
+    if spacing_over_radius not in PUBLISHED_CONTACT_MODULUS:
+        raise ValueError(f"spacing_over_radius={spacing_over_radius!r} has no published contact "
+                         f"parameter; the study gives {sorted(PUBLISHED_CONTACT_MODULUS)}")
+    kn = PUBLISHED_CONTACT_MODULUS[spacing_over_radius] * rod.radius
+    if not modulus:
+        return kn, None
+    scene = study_row(rod, spacing_over_radius, contact_stiffness=kn, length=length)
+    return kn, tensile_test(scene).youngs_modulus
+
+
 def properties_table(rod: Rod, spacings=STUDY_SPACINGS, *, length: float = STUDY_LENGTH) -> list[dict]:
     """The study's properties table: per spacing and stiffness source, particle count,
     rho_p, K_n, E_c and the simulated E_DEM (with the long-wave oracle beside it)."""
     rows = []
     for s in spacings:
         g = row_geometry(rod, s, length=length)
-        cal = calibrate(rod, s, length=length)
-        rows.append(dict(spacing_over_radius=s, stiffness_source="calibrated",
-                         particle_count=g.particle_count, particle_density=g.particle_density,
-                         contact_stiffness=cal.contact_stiffness, contact_modulus=cal.contact_modulus,
-                         youngs_modulus_dem=cal.youngs_modulus_dem,
-                         youngs_modulus_long_wave=long_wave_modulus(cal.contact_stiffness, g.spacing, g.radius)))
-        if s in PUBLISHED_CONTACT_MODULUS:
-            ec = PUBLISHED_CONTACT_MODULUS[s]
-            kn = ec * g.radius
-            e = tensile_test(study_row(rod, s, contact_stiffness=kn, length=length)).youngs_modulus
-            rows.append(dict(spacing_over_radius=s, stiffness_source="published",
+        for source in ("calibrated", "published"):
+            if source == "published" and s not in PUBLISHED_CONTACT_MODULUS:
+                continue
+            kn, e = model_stiffness(rod, s, source, length=length)
+            rows.append(dict(spacing_over_radius=s, stiffness_source=source,
                              particle_count=g.particle_count, particle_density=g.particle_density,
-                             contact_stiffness=kn, contact_modulus=ec, youngs_modulus_dem=e,
+                             contact_stiffness=kn, contact_modulus=kn / g.radius, youngs_modulus_dem=e,
                              youngs_modulus_long_wave=long_wave_modulus(kn, g.spacing, g.radius)))
     return rows

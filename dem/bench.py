@@ -26,11 +26,11 @@ from pochhammer import PAPER_ROD
 from pochhammer._benchutil import finish_loglog, median_warm, write_outputs
 from pochhammer._progress import Progress
 
-from ._engine import (critical_timestep, impulse_responses, linear_response, modal_response,
-                      modal_signals, simulate)
+from ._engine import critical_timestep, modal_response, modal_signals, simulate
 from ._scene import Particles, NearestNeighbours, NormalSpring, Scene, Sensor
 from ._effects import OverlapRemoval
-from ._study import PUBLISHED_CONTACT_MODULUS, STUDY_SPACINGS, row_geometry, study_row, tone_burst_force
+from ._study import (PUBLISHED_CONTACT_MODULUS, STUDY_SPACINGS, burst_response, row_geometry,
+                     study_row, tone_burst_force)
 
 __all__ = ["run_dem_benchmark", "study_sweep"]
 
@@ -47,26 +47,17 @@ def study_sweep(method: str = "convolution", *, dt: float = STUDY_DT,
                 duration: float = STUDY_DURATION, frequencies=STUDY_FREQUENCIES,
                 spacings=STUDY_SPACINGS):
     """Far-end velocity of every (spacing, frequency) run: dict spacing -> (n_f, steps+1)."""
-    from signals import tone_burst
-
     from concurrent.futures import ThreadPoolExecutor
 
-    steps = int(math.ceil(duration / dt - 1e-9))
-    forces = np.zeros((steps + 1, len(frequencies)))
-    for k, f in enumerate(frequencies):  # each burst only on its support
-        m = min(steps + 1, int(math.ceil(5 / f / dt)) + 2)
-        forces[:m, k] = tone_burst(np.arange(m) * dt, f)
-
     def one(s):
-        n = study_row(PAPER_ROD, s, contact_stiffness=1.0).particles.count
+        n = row_geometry(PAPER_ROD, s).particle_count
         scene = study_row(PAPER_ROD, s, contact_modulus=PUBLISHED_CONTACT_MODULUS[s],
                           sensors=(Sensor(n - 1, "velocity"),))
         if method == "direct":
             return np.asarray([simulate(scene.with_(excitations=(tone_burst_force(0, f, dt),)),
                                         duration=duration, dt=dt).signal(0) for f in frequencies])
         # the kernels release the GIL, so the spacings run on both cores
-        _, h = impulse_responses(scene, 0, steps=steps, dt=dt, at_step_zero=False)
-        return linear_response(None, h, forces)[:, :, 0]
+        return burst_response(scene, frequencies, dt=dt, duration=duration)[:, :, 0]
 
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
         return dict(zip(spacings, pool.map(one, spacings)))

@@ -176,13 +176,10 @@ def _cmd_simulate(args) -> int:
     rod = _rod(args)
     require_positive("--frequency", args.frequency)
     require_finite("--amplitude", args.amplitude)
-    if args.stiffness == "published":
-        if args.spacing not in dem.PUBLISHED_CONTACT_MODULUS:
-            raise ValueError(f"--spacing={args.spacing} has no published contact parameter; "
-                             f"the study gives {sorted(dem.PUBLISHED_CONTACT_MODULUS)}")
-        kn = dem.PUBLISHED_CONTACT_MODULUS[args.spacing] * rod.radius
-    else:
-        kn = dem.calibrate(rod, args.spacing, length=args.length).contact_stiffness
+    if args.stiffness == "published" and args.spacing not in dem.PUBLISHED_CONTACT_MODULUS:
+        raise ValueError(f"--spacing={args.spacing} has no published contact parameter; "
+                         f"the study gives {sorted(dem.PUBLISHED_CONTACT_MODULUS)}")
+    kn, _ = dem.model_stiffness(rod, args.spacing, args.stiffness, length=args.length, modulus=False)
     scene = dem.study_row(rod, args.spacing, contact_stiffness=kn, length=args.length)
     dt = dem.resolve_dt(scene, args.dt)
     scene = scene.with_(excitations=(dem.tone_burst_force(0, args.frequency, dt,

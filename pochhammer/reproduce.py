@@ -105,14 +105,8 @@ def model_velocities(rod: Rod, spacing: float, contact_stiffness: float, frequen
     n = g.particle_count
     scene = dem.study_row(rod, spacing, contact_stiffness=contact_stiffness, length=length,
                           sensors=(dem.Sensor(n - 1, "velocity"),))
-    steps = int(math.ceil(duration / dt - 1e-9))
-    _, h = dem.impulse_responses(scene, 0, steps=steps, dt=dt, at_step_zero=False)
-    t = np.arange(steps + 1) * dt
-    forces = np.zeros((steps + 1, len(frequencies)))
-    for k, f in enumerate(frequencies):
-        m = min(steps + 1, int(math.ceil(cycles / f / dt)) + 2)
-        forces[:m, k] = sg.tone_burst(t[:m], f, cycles=cycles)
-    sig = dem.linear_response(None, h, forces)[:, :, 0]
+    sig = dem.burst_response(scene, frequencies, dt=dt, duration=duration, cycles=cycles)[:, :, 0]
+    t = np.arange(sig.shape[1]) * dt
     travel = (n - 1) * g.spacing
     c_long = g.spacing * math.sqrt(contact_stiffness / g.particle_mass)
     vel, flags = [], []
@@ -132,13 +126,7 @@ def _model_task(args):
     """One (spacing, source) model: calibrate if asked, simulate, extract (picklable)."""
     rod, s, source, cfg, keep = args
     g = dem.row_geometry(rod, s, length=cfg.length)
-    if source == "published":
-        ec = dem.PUBLISHED_CONTACT_MODULUS[s]
-        kn = ec * g.radius
-        e_dem = dem.tensile_test(dem.study_row(rod, s, contact_stiffness=kn, length=cfg.length)).youngs_modulus
-    else:
-        cal = dem.calibrate(rod, s, length=cfg.length)
-        kn, e_dem = cal.contact_stiffness, cal.youngs_modulus_dem
+    kn, e_dem = dem.model_stiffness(rod, s, source, length=cfg.length)
     res = model_velocities(rod, s, kn, cfg.frequencies, length=cfg.length, dt=cfg.dt,
                            duration=cfg.duration, cycles=cfg.cycles, keep_signals=keep)
     res.update(spacing_over_radius=s, stiffness_source=source, contact_stiffness=kn,
@@ -204,8 +192,7 @@ def _spacing_search(cfg, theory, prog, ex):
 
     def f(s):
         if s not in cache:
-            kn = dem.calibrate(cfg.rod, s, length=cfg.length).contact_stiffness
-            r, v = _rss_for(cfg, theory, s, kn)
+            _, r, kn, v = _search_task((cfg, theory, s))
             cache[s] = (s, r if math.isfinite(r) else math.inf, kn, v)
         return cache[s][1]
 
@@ -286,7 +273,7 @@ def _study_body(cfg, tasks, ex, prog, theory_cg, freqs):
         calibrated = {m["spacing_over_radius"]: m["contact_stiffness"] for m in models
                       if m["stiffness_source"] == "calibrated"}
         for s in cfg.spacings:
-            kn = calibrated.get(s) or dem.calibrate(rod, s, length=cfg.length).contact_stiffness
+            kn = calibrated.get(s) or dem.model_stiffness(rod, s, "calibrated", length=cfg.length)[0]
             for dlt in SENSITIVITY:
                 r, _ = _rss_for(cfg, theory_cg, s, kn * (1 + dlt))
                 sensitivity.append(dict(spacing_over_radius=s, youngs_modulus_change=dlt, rss=r))
