@@ -26,7 +26,7 @@ import numpy as np
 import dem
 import signals as sg
 
-from ._api import dispersion, group_velocity
+from ._api import group_velocity
 from ._progress import Progress
 from ._rod import PAPER_ROD, Rod
 
@@ -210,19 +210,6 @@ def _spacing_search(cfg, theory, prog, ex):
     return rows, cand
 
 
-def _l01_wavenumber(rod, t):
-    """k(omega) of L(0,1) on the FFT grid theoretical_signal uses for the time base t,
-    traced once and looked up for every burst and model (the grid is the same)."""
-    from scipy import fft as sfft
-
-    m = sfft.next_fast_len(2 * t.size, real=True)
-    om = 2 * np.pi * sfft.rfftfreq(m, t[1] - t[0])
-    b1 = dispersion(rod, om / (2 * np.pi)).branch(1)
-    order = np.argsort(b1.frequency)
-    w_grid, k_grid = 2 * np.pi * b1.frequency[order], b1.wavenumber[order]
-    return lambda w: np.interp(w, w_grid, k_grid)  # exact at the grid's own frequencies
-
-
 def _search_task(args):
     """RSS of a row at one spacing with K_n calibrated there (picklable)."""
     cfg, theory, s = args
@@ -240,7 +227,7 @@ def _study_body(cfg, tasks, ex, prog, theory_cg, freqs):
         prog.advance()
     # theoretical signals on a coarser grid; the extractor run on them
     t_th = np.arange(int(round(cfg.duration / THEORY_DT)) + 1) * THEORY_DT
-    k_of = _l01_wavenumber(rod, t_th)
+    k_of = sg.l01_wavenumber_table(rod, t_th)
     theory_p2p = []
     for f in freqs:
         x = sg.theoretical_signal(rod, t_th, f, cfg.length, cycles=cfg.cycles, wavenumber=k_of)

@@ -10,11 +10,34 @@ from pochhammer._validation import as_float_array, require_positive
 
 from ._bursts import DEFAULT_CYCLES, tone_burst_spectrum
 
-__all__ = ["theoretical_signal", "SPECTRUM_FLOOR"]
+__all__ = ["theoretical_signal", "l01_wavenumber_table", "SPECTRUM_FLOOR"]
 
 #: Spectral lines below this fraction of the burst spectrum's peak are dropped (their
 #: wavenumbers are not traced); the omitted energy is below double-precision round-off.
 SPECTRUM_FLOOR = 1e-13
+
+
+def _fft_grid(t, dt):
+    """FFT length and angular frequencies (rad/s) of a record t, padded to twice its
+    length so that nothing wraps around (the record plus the last transit's spread)."""
+    m = sfft.next_fast_len(2 * t.size, real=True)
+    return m, 2 * np.pi * sfft.rfftfreq(m, dt)
+
+
+def _l01_wavenumber(rod: Rod, omega):
+    """k (rad/m) of L(0,1) at the angular frequencies ``omega`` (ascending), by the tracer."""
+    b1 = dispersion(rod, np.asarray(omega) / (2 * np.pi)).branch(1)
+    return b1.wavenumber[np.argsort(b1.frequency)]
+
+
+def l01_wavenumber_table(rod: Rod, t):
+    """omega -> k of L(0,1) on the FFT grid :func:`theoretical_signal` uses for time base
+    ``t``, traced once: pass it as ``wavenumber`` to synthesise many bursts cheaply (it is
+    exact at the grid's own frequencies)."""
+    t = as_float_array("t", t)
+    _, om = _fft_grid(t, t[1] - t[0])
+    k = _l01_wavenumber(rod, om)
+    return lambda w: np.interp(w, om, k)
 
 
 def theoretical_signal(rod: Rod, t, frequency: float, travel_length: float, *,
@@ -56,17 +79,12 @@ def theoretical_signal(rod: Rod, t, frequency: float, travel_length: float, *,
         transits = int((t[-1] * rod.c_bar / L + 1) // 2) + 1
     if not isinstance(transits, (int, np.integer)) or transits < 1:
         raise ValueError(f"transits={transits!r} must be an integer >= 1")
-    # pad so that nothing wraps around: the record plus the last transit's spread
-    m = sfft.next_fast_len(2 * t.size, real=True)
-    om = 2 * np.pi * sfft.rfftfreq(m, dt)
+    m, om = _fft_grid(t, dt)
     S = tone_burst_spectrum(om, frequency, cycles=cycles)
     keep = np.abs(S) > SPECTRUM_FLOOR * np.abs(S).max()
     k = np.zeros(om.size)
     if wavenumber is None:
-        curves = dispersion(rod, om[keep] / (2 * np.pi))
-        b1 = curves.branch(1)
-        order = np.argsort(b1.frequency)
-        k[keep] = b1.wavenumber[order]
+        k[keep] = _l01_wavenumber(rod, om[keep])
     else:
         k[keep] = np.asarray(wavenumber(om[keep]), dtype=float)
     H = np.zeros(om.size, dtype=complex)
