@@ -10,7 +10,17 @@ from scipy.optimize import brentq
 
 from ._validation import require_in_open_interval, require_positive
 
-__all__ = ["Rod", "PAPER_ROD", "rayleigh_speed_ratio"]
+__all__ = ["Rod", "PAPER_ROD", "rayleigh_speed_ratio", "speed_ratio_squared", "poisson_ratio_of"]
+
+
+def speed_ratio_squared(poisson_ratio: float) -> float:
+    """r = (c_s / c_p)^2 = (1 - 2 nu) / (2 (1 - nu)), the only material number in the curves."""
+    return (1.0 - 2.0 * poisson_ratio) / (2.0 * (1.0 - poisson_ratio))
+
+
+def poisson_ratio_of(r: float) -> float:
+    """The inverse of :func:`speed_ratio_squared`: nu = (1 - 2 r) / (2 (1 - r))."""
+    return (1.0 - 2.0 * r) / (2.0 * (1.0 - r))
 
 
 def rayleigh_speed_ratio(poisson_ratio: float) -> float:
@@ -21,7 +31,7 @@ def rayleigh_speed_ratio(poisson_ratio: float) -> float:
     ``xi = 0`` is removed and the bracket ``(0, 1]`` holds exactly one sign change.
     """
     nu = require_in_open_interval("poisson_ratio", poisson_ratio, -1.0, 0.5)
-    kinv2 = (1.0 - 2.0 * nu) / (2.0 * (1.0 - nu))  # (c_s / c_p)^2
+    kinv2 = speed_ratio_squared(nu)
 
     def f(xi: float) -> float:
         x2 = xi * xi
@@ -80,8 +90,7 @@ class Rod:
         if c_p * c_p <= 4.0 / 3.0 * c_s * c_s:
             raise ValueError(f"c_p={c_p!r} must exceed c_s*sqrt(4/3)={c_s * math.sqrt(4 / 3)!r} "
                              "(Poisson ratio > -1)")
-        r = (c_s / c_p) ** 2
-        nu = (1.0 - 2.0 * r) / (2.0 * (1.0 - r))
+        nu = poisson_ratio_of((c_s / c_p) ** 2)
         rho = require_positive("density", density)
         youngs = 2.0 * rho * c_s * c_s * (1.0 + nu)
         return cls(radius=radius, density=rho, youngs_modulus=youngs, poisson_ratio=nu)
@@ -115,8 +124,7 @@ class Rod:
     @property
     def speed_ratio_squared(self) -> float:
         """(c_s / c_p)^2 = (1 - 2 nu) / (2 (1 - nu)), the only material number in the curves."""
-        nu = self.poisson_ratio
-        return (1.0 - 2.0 * nu) / (2.0 * (1.0 - nu))
+        return speed_ratio_squared(self.poisson_ratio)
 
     def scaled(self, factor: float) -> "Rod":
         """The same rod with its radius multiplied by ``factor`` (scaling law tests)."""

@@ -17,6 +17,7 @@ from . import _kernels as K
 from ._bessel_table import bessel_table
 from ._determinant import combine
 from ._progress import Progress
+from ._rod import poisson_ratio_of
 from ._validation import as_float_array, require_positive
 
 __all__ = ["TracerError", "RTOL", "NEWTON_TOL", "PREDICTOR_TOL", "GAP_FRACTION",
@@ -111,7 +112,7 @@ def _form(r: float) -> int:
 
 
 def _trace(r: float, w_max: float, *, rtol: float):
-    nu = (1.0 - 2.0 * r) / (2.0 * (1.0 - r))
+    nu = poisson_ratio_of(r)
     form = _form(r)
     w_inc = INCLUDE_FACTOR * w_max + 1.0
     cut = cutoffs_dimensionless(r, w_inc)
@@ -254,7 +255,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     if precision == "mpmath" and (not isinstance(dps, (int, np.integer)) or dps < 16):
         raise ValueError(f"dps={dps!r} must be an integer >= 16 (decimal digits for mpmath)")
     w = as_float_array("frequencies", w, minimum=0.0)
-    if abs((1.0 - 2.0 * r) / (2.0 * (1.0 - r))) < NU_ZERO_TOL:
+    if abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
         r = 0.5
     order = np.argsort(w, kind="stable")
     ws = w[order]

@@ -28,7 +28,7 @@ from scipy.optimize import brentq
 from ._benchutil import finish_loglog, median_warm, write_outputs
 from ._determinant import scaled_value
 from ._progress import Progress
-from ._rod import PAPER_ROD
+from ._rod import PAPER_ROD, speed_ratio_squared
 from ._tracer import _mp_polish, solve_roots
 
 __all__ = ["run_tracer_benchmark", "plain_scipy_roots", "REFERENCE_DPS", "TOLERANCES"]
@@ -48,7 +48,7 @@ def _workloads(quick: bool):
     f1 = np.arange(50e3, 150e3 + 1, 10e3)
     w1 = 2 * math.pi * f1 * PAPER_ROD.radius / PAPER_ROD.c_s
     nu = 0.3
-    r2 = (1 - 2 * nu) / (2 * (1 - nu))
+    r2 = speed_ratio_squared(nu)
     w2 = np.linspace(0.01, 20.0, 100 if quick else 1000)
     return {"W1": (r1, w1, True), "W2": (r2, w2, False)}
 
@@ -101,7 +101,7 @@ def _cold_times(quick: bool) -> dict:
     """First W2 call in a new process: compiling (empty Numba cache) and from the cache."""
     code = ("import time,numpy as np;t=time.perf_counter();"
             "from pochhammer._tracer import solve_roots;"
-            f"solve_roots({(1 - 0.6) / 1.4!r}, np.linspace(0.01, 20.0, {100 if quick else 1000}));"
+            f"solve_roots({speed_ratio_squared(0.3)!r}, np.linspace(0.01, 20.0, {100 if quick else 1000}));"
             "print(time.perf_counter()-t)")
     out = {}
     with tempfile.TemporaryDirectory() as cache:
