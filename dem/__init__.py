@@ -2,30 +2,36 @@
 
 A :class:`Scene` lists its particles, interaction rule, contact law, the effects it needs,
 excitations and sensors; :func:`simulate` runs only those effects, in a 1-D linear kernel
-when the scene is linear (the study's), else in a planar kernel. Linear scenes also have
-exact paths: impulse response + convolution, and modal superposition.
+when the scene is linear, else in a planar kernel to which each effect packs its own
+parameters. Holding and driving particles are effects too (:class:`Held`,
+:class:`PrescribedVelocity`), so a tensile test is a scene like any other. Linear scenes
+also have exact paths: impulse response + convolution, and modal superposition.
+
+``dem`` uses the public names of ``pochhammer`` (``Rod``, ``pochhammer.checks``) and of
+``signals`` (the tone burst); it knows nothing of any particular study: lengths,
+spacings and stiffnesses are arguments (the paper's are in :mod:`pochhammer.knak2022`).
 """
 
-from ._effects import Damping, Friction, Gravity, OverlapRemoval, ShearSpring, StrengthLimits
-from ._engine import (DEFAULT_DT_FRACTION, DEMError, SimulationResult, critical_timestep,
-                      impulse_responses, linear_response, modal_response, modal_signals, omega_max,
-                      resolve_dt,
-                      simulate)
+from ._calibration import (CALIBRATION_RTOL, Calibration, CalibrationError, TensileTest, calibrate,
+                           long_wave_modulus, tensile_test)
+from ._effects import (Damping, Friction, Gravity, Held, OverlapRemoval, PrescribedVelocity,
+                       ShearSpring, StrengthLimits)
+from ._linear import impulse_responses, linear_response, modal_response, modal_signals
+from ._row import StudyRow, burst_forces, burst_response, row_geometry, study_row, tone_burst_force
 from ._scene import (ForceHistory, GeometricContact, InteractionRange, NearestNeighbours,
                      NormalSpring, Particles, Scene, Sensor)
-from ._study import (PUBLISHED_CONTACT_MODULUS, STUDY_LENGTH, STUDY_SPACINGS, Calibration,
-                     TensileTest, calibrate, long_wave_modulus, properties_table, row_geometry,
-                     study_row, tensile_test, tone_burst_force, burst_forces, burst_response,
-                     model_stiffness, STIFFNESS_SOURCES)
+from ._simulation import DEMError, SimulationResult, simulate
+from ._stability import DEFAULT_DT_FRACTION, critical_timestep, omega_max, resolve_dt
 
 __all__ = [
     "Particles", "NearestNeighbours", "InteractionRange", "GeometricContact", "NormalSpring",
     "ForceHistory", "Sensor", "Scene",
     "OverlapRemoval", "ShearSpring", "StrengthLimits", "Friction", "Damping", "Gravity",
-    "simulate", "SimulationResult", "critical_timestep", "omega_max", "DEFAULT_DT_FRACTION",
-    "impulse_responses", "linear_response", "modal_response", "modal_signals", "DEMError",
-    "study_row", "row_geometry", "tensile_test", "TensileTest", "calibrate", "Calibration",
-    "long_wave_modulus", "properties_table", "PUBLISHED_CONTACT_MODULUS", "STUDY_SPACINGS",
-    "STUDY_LENGTH", "tone_burst_force", "resolve_dt", "burst_forces", "burst_response",
-    "model_stiffness", "STIFFNESS_SOURCES",
+    "Held", "PrescribedVelocity",
+    "simulate", "SimulationResult", "DEMError", "critical_timestep", "omega_max", "resolve_dt",
+    "DEFAULT_DT_FRACTION",
+    "impulse_responses", "linear_response", "modal_response", "modal_signals",
+    "StudyRow", "row_geometry", "study_row", "tone_burst_force", "burst_forces", "burst_response",
+    "tensile_test", "TensileTest", "calibrate", "Calibration", "CalibrationError",
+    "CALIBRATION_RTOL", "long_wave_modulus",
 ]

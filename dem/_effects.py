@@ -1,22 +1,42 @@
 """Effects a scene may name. Each is a frozen value; a scene simulates only those it lists.
 
-References: Knak et al., Materials 15 (2022) 2738, Eqs. (7)-(12); SPEC section 3.
+An effect says in one place what it does: its fields are checked when it is built, and
+its ``pack`` method writes what the planar kernel needs of it into
+:class:`~dem._layout.KernelInputs` (the slot numbers are in ``dem._layout``).
+
+References: Knak et al., Materials 15 (2022) 2738, Eqs. (7)-(12) (shear spring, contact
+law, strength limits, friction, overlap removal); Cundall's local damping.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pochhammer._validation import require_finite, require_positive
+import numpy as np
+
+from pochhammer.checks import require_finite, require_positive
+
+from . import _layout as L
+from ._history import checked_history, sample_history
 
 __all__ = ["OverlapRemoval", "ShearSpring", "StrengthLimits", "Friction", "Damping", "Gravity",
-           "EFFECT_TYPES"]
+           "Held", "PrescribedVelocity", "EFFECT_TYPES"]
+
+
+def _check_index(name: str, value) -> int:
+    if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < 0:
+        raise ValueError(f"{name}={value!r} must be a particle index (an integer >= 0)")
+    return int(value)
 
 
 @dataclass(frozen=True)
 class OverlapRemoval:
     """Eq. (12): a contact's force is K_n (u - u_int), u_int the overlap when it was made,
-    so a chain built with overlapping spheres carries no initial force."""
+    so a chain built with overlapping spheres carries no initial force. It acts when the
+    scene is built (``Scene.initial_overlap``), so it has nothing to pack."""
+
+    def pack(self, kin: L.KernelInputs) -> None:
+        pass
 
 
 @dataclass(frozen=True)
@@ -28,6 +48,10 @@ class ShearSpring:
 
     def __post_init__(self):
         object.__setattr__(self, "ratio", require_positive("ShearSpring.ratio", self.ratio))
+
+    def pack(self, kin: L.KernelInputs) -> None:
+        kin.flags[L.FLAG_SHEAR] = True
+        kin.params[L.P_SHEAR_RATIO] = self.ratio
 
 
 @dataclass(frozen=True)
@@ -42,6 +66,11 @@ class StrengthLimits:
         object.__setattr__(self, "cohesion", require_positive("StrengthLimits.cohesion", self.cohesion))
         object.__setattr__(self, "tensile", require_positive("StrengthLimits.tensile", self.tensile))
 
+    def pack(self, kin: L.KernelInputs) -> None:
+        kin.flags[L.FLAG_LIMITS] = True
+        kin.params[L.P_COHESION] = self.cohesion
+        kin.params[L.P_TENSILE] = self.tensile
+
 
 @dataclass(frozen=True)
 class Friction:
@@ -55,6 +84,10 @@ class Friction:
         if c < 0:
             raise ValueError(f"Friction.coefficient={self.coefficient!r} must be >= 0")
         object.__setattr__(self, "coefficient", c)
+
+    def pack(self, kin: L.KernelInputs) -> None:
+        kin.flags[L.FLAG_FRICTION] = True
+        kin.params[L.P_FRICTION] = self.coefficient
 
 
 @dataclass(frozen=True)
@@ -78,6 +111,10 @@ class Damping:
         object.__setattr__(self, "mass_proportional", a)
         object.__setattr__(self, "local", lam)
 
+    def pack(self, kin: L.KernelInputs) -> None:
+        kin.params[L.P_MASS_DAMPING] = self.mass_proportional
+        kin.params[L.P_LOCAL_DAMPING] = self.local
+
 
 @dataclass(frozen=True)
 class Gravity:
@@ -90,5 +127,66 @@ class Gravity:
         object.__setattr__(self, "axial", require_finite("Gravity.axial", self.axial))
         object.__setattr__(self, "lateral", require_finite("Gravity.lateral", self.lateral))
 
+    def pack(self, kin: L.KernelInputs) -> None:
+        kin.params[L.P_GRAVITY_AXIAL] = self.axial
+        kin.params[L.P_GRAVITY_LATERAL] = self.lateral
 
-EFFECT_TYPES = (OverlapRemoval, ShearSpring, StrengthLimits, Friction, Damping, Gravity)
+
+@dataclass(frozen=True)
+class Held:
+    """Particles held in place: no axial, lateral or rotational motion (a support).
+
+    ``particles``: the indices held. Forces on them are still recorded by a
+    ``contact_force`` sensor, which then reads the support's reaction.
+    """
+
+    particles: tuple
+
+    def __post_init__(self):
+        idx = tuple(_check_index("Held.particles", i) for i in np.atleast_1d(self.particles).tolist())
+        if not idx:
+            raise ValueError("Held.particles must name at least one particle")
+        if len(set(idx)) != len(idx):
+            raise ValueError(f"Held.particles={idx!r} lists a particle more than once")
+        object.__setattr__(self, "particles", idx)
+
+    @property
+    def imposed_particles(self) -> tuple:
+        return self.particles
+
+    def pack(self, kin: L.KernelInputs) -> None:
+        for i in self.particles:
+            kin.imposed[i] = 1
+
+
+@dataclass(frozen=True, eq=False)
+class PrescribedVelocity:
+    """One particle driven at an axial velocity history (m/s), its lateral and rotational
+    motion held: samples ``velocities`` at ``times`` (s, increasing from 0), linear between
+    samples (exact at them), zero after the last. A scene may list several, one per
+    particle."""
+
+    particle: int
+    times: np.ndarray
+    velocities: np.ndarray
+
+    repeatable = True  # a scene may drive several particles
+
+    def __post_init__(self):
+        object.__setattr__(self, "particle", _check_index("PrescribedVelocity.particle", self.particle))
+        t, v = checked_history(self.times, self.velocities, values_name="velocities")
+        object.__setattr__(self, "times", t)
+        object.__setattr__(self, "velocities", v)
+
+    @property
+    def imposed_particles(self) -> tuple:
+        return (self.particle,)
+
+    def pack(self, kin: L.KernelInputs) -> None:
+        kin.imposed[self.particle] = 1
+        kin.driven.append(self.particle)
+        kin.driven_velocity.append(sample_history(self.times, self.velocities, kin.dt, kin.steps))
+
+
+EFFECT_TYPES = (OverlapRemoval, ShearSpring, StrengthLimits, Friction, Damping, Gravity, Held,
+                PrescribedVelocity)

@@ -12,6 +12,10 @@ import math
 import numba
 import numpy as np
 
+from ._layout import (FLAG_FRICTION, FLAG_LIMITS, FLAG_SHEAR, P_COHESION, P_FRICTION,
+                      P_GRAVITY_AXIAL, P_GRAVITY_LATERAL, P_LOCAL_DAMPING, P_MASS_DAMPING,
+                      P_SHEAR_RATIO, P_TENSILE)
+
 STATUS_OK = 0
 STATUS_NONFINITE = 1  # a state variable became inf or NaN
 
@@ -85,16 +89,23 @@ def _record_axial(u, v, a, fc, sens_p, sens_q, out, row):
 
 
 @numba.njit(cache=True)
-def _planar_forces(d0, off0, ux, uy, th, dux, duy, dth, radii, pi, pj, kn, ks, fs, bonded,
-                   flags, params, fx, fy, tq, cx, cy):
+def _planar_forces(contacts, radii, flags, params, disp, incr, state, forces):
     """Contact forces of the planar kernel; updates shear forces and bonds in place.
 
-    flags: [shear, limits, friction]; params: [cohesion C, tensile T, friction mu].
-    dux, duy, dth: the displacement increments of this step (incremental shear).
-    d0: built centre distance per contact; off0 = overlap_0 - u_int per contact.
+    contacts = (pi, pj, d0, off0, kn): pair indices, built centre distance, overlap_0 - u_int
+    and K_n per contact. flags/params: the effects' slots (``dem._layout``).
+    disp = (ux, uy, th); incr = (dux, duy, dth), this step's increments (incremental
+    shear); state = (fs, bonded) per contact; forces = (fx, fy, tq, cx, cy) per particle,
+    cx/cy the contact forces alone (what a contact_force sensor reads).
     """
-    shear, limits, friction = flags[0], flags[1], flags[2]
-    C, T, mu = params[0], params[1], params[2]
+    pi, pj, d0, off0, kn = contacts
+    ux, uy, th = disp
+    dux, duy, dth = incr
+    fs, bonded = state
+    fx, fy, tq, cx, cy = forces
+    shear, limits, friction = flags[FLAG_SHEAR], flags[FLAG_LIMITS], flags[FLAG_FRICTION]
+    ratio = params[P_SHEAR_RATIO]
+    C, T, mu = params[P_COHESION], params[P_TENSILE], params[P_FRICTION]
     fx[:] = 0.0
     fy[:] = 0.0
     tq[:] = 0.0
@@ -117,7 +128,7 @@ def _planar_forces(d0, off0, ux, uy, th, dux, duy, dth, radii, pi, pj, kn, ks, f
             # relative tangential displacement of the contact point (j relative to i)
             dt_rel = ((dux[j] - dux[i]) * tx + (duy[j] - duy[i]) * ty
                       - radii[i] * dth[i] - radii[j] * dth[j])
-            fs[c] -= ks[c] * dt_rel
+            fs[c] -= (kn[c] * ratio) * dt_rel
             Fs = fs[c]
         if limits and bonded[c]:
             r2 = min(radii[i], radii[j]) ** 2
@@ -150,29 +161,41 @@ def _planar_forces(d0, off0, ux, uy, th, dux, duy, dth, radii, pi, pj, kn, ks, f
 
 
 @numba.njit(cache=True)
-def _half_kick(vx, vy, om, ax, ay, al, half, fixed, vfix, scale):
-    """Half a velocity step; held particles take their prescribed axial speed vfix * scale."""
+def _half_kick(vx, vy, om, ax, ay, al, half, imposed, v_imposed):
+    """Half a velocity step; imposed particles take their axial speed v_imposed and no
+    lateral or rotational speed."""
     for i in range(vx.shape[0]):
         vx[i] += half * ax[i]
         vy[i] += half * ay[i]
         om[i] += half * al[i]
-        if fixed[i]:
-            vx[i] = vfix[i] * scale
+        if imposed[i]:
+            vx[i] = v_imposed[i]
             vy[i] = 0.0
             om[i] = 0.0
 
 
 @numba.njit(cache=True)
-def planar_general(d0, off0, radii, mass, pi, pj, kn, ks, flags, params, alpha, lam, grav,
-                   fixed, vfix, vprof, exc_p, exc_dir, fext, dt, steps, every, sens_p, sens_q,
-                   sens_dir, out, state_out):
-    """Planar chain: axial x, lateral y and rotation per particle; effects by ``flags``.
+def planar_general(bodies, contacts, flags, params, imposed, driven, excitation, dt, steps,
+                   every, sensors, out, state_out):
+    """Planar chain: axial x, lateral y and rotation per particle; effects by flags/params.
 
-    alpha: mass-proportional damping (1/s); lam: local damping; grav: (g_axial, g_lateral).
-    fixed[i] != 0: particle i moves axially at vfix[i] * vprof[s] (vprof: one value per
-    step) and not laterally nor in rotation.
-    state_out (n, 3) receives the final (ux, uy, theta); returns the status.
+    bodies = (radii, mass); contacts = (pi, pj, d0, off0, kn) (see ``_planar_forces``);
+    flags, params: the effects' slots (``dem._layout``); imposed[i] != 0: particle i's
+    velocity is imposed, axially driven_velocity[s, e] for driven = (particles,
+    driven_velocity) and 0 for the other imposed (held) particles; excitation = (exc_p,
+    exc_dir, fext), fext[s, e] the force at t_s = s dt; sensors = (particles, quantity
+    codes, direction codes). out (steps // every + 1, n_sensors) receives the sensors;
+    state_out (n, 3) the final (ux, uy, theta). Returns the status.
     """
+    radii, mass = bodies
+    pi = contacts[0]
+    drv_p, drv_v = driven
+    exc_p, exc_dir, fext = excitation
+    sens_p, sens_q, sens_dir = sensors
+    alpha = params[P_MASS_DAMPING]
+    lam = params[P_LOCAL_DAMPING]
+    g_axial = params[P_GRAVITY_AXIAL]
+    g_lateral = params[P_GRAVITY_LATERAL]
     n = radii.shape[0]
     inertia = 0.4 * mass * radii * radii
     ux = np.zeros(n)
@@ -192,12 +215,19 @@ def planar_general(d0, off0, radii, mass, pi, pj, kn, ks, flags, params, alpha, 
     tq = np.empty(n)
     cx = np.empty(n)
     cy = np.empty(n)
+    v_imposed = np.zeros(n)
     fs = np.zeros(pi.shape[0])
     bonded = np.ones(pi.shape[0], dtype=np.bool_)
+    disp = (ux, uy, th)
+    incr = (dux, duy, dth)
+    state = (fs, bonded)
+    forces = (fx, fy, tq, cx, cy)
     half = 0.5 * dt
     for s in range(0, steps + 1):
+        for e in range(drv_p.shape[0]):
+            v_imposed[drv_p[e]] = drv_v[s, e]
         if s > 0:
-            _half_kick(vx, vy, om, ax, ay, al, half, fixed, vfix, vprof[s])
+            _half_kick(vx, vy, om, ax, ay, al, half, imposed, v_imposed)
             for i in range(n):
                 dux[i] = dt * vx[i]
                 duy[i] = dt * vy[i]
@@ -205,16 +235,15 @@ def planar_general(d0, off0, radii, mass, pi, pj, kn, ks, flags, params, alpha, 
                 ux[i] += dux[i]
                 uy[i] += duy[i]
                 th[i] += dth[i]
-        _planar_forces(d0, off0, ux, uy, th, dux, duy, dth, radii, pi, pj, kn, ks, fs, bonded,
-                       flags, params, fx, fy, tq, cx, cy)
+        _planar_forces(contacts, radii, flags, params, disp, incr, state, forces)
         for e in range(exc_p.shape[0]):
             if exc_dir[e] == 0:
                 fx[exc_p[e]] += fext[s, e]
             else:
                 fy[exc_p[e]] += fext[s, e]
         for i in range(n):
-            fx[i] += mass[i] * grav[0]
-            fy[i] += mass[i] * grav[1]
+            fx[i] += mass[i] * g_axial
+            fy[i] += mass[i] * g_lateral
             if alpha > 0.0:  # with the half-step velocity (explicit)
                 fx[i] -= alpha * mass[i] * vx[i]
                 fy[i] -= alpha * mass[i] * vy[i]
@@ -227,7 +256,7 @@ def planar_general(d0, off0, radii, mass, pi, pj, kn, ks, flags, params, alpha, 
             ay[i] = fy[i] / mass[i]
             al[i] = tq[i] / inertia[i]
         if s > 0:
-            _half_kick(vx, vy, om, ax, ay, al, half, fixed, vfix, vprof[s])
+            _half_kick(vx, vy, om, ax, ay, al, half, imposed, v_imposed)
         if s % every == 0:
             row = s // every
             for k in range(sens_p.shape[0]):

@@ -7,9 +7,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pochhammer._validation import as_float_array, require_positive
+from pochhammer.checks import as_float_array, require_positive
 
 from ._effects import EFFECT_TYPES, Friction, Gravity, OverlapRemoval, ShearSpring, StrengthLimits
+from ._history import checked_history, sample_history
 
 __all__ = ["Particles", "NearestNeighbours", "InteractionRange", "GeometricContact",
            "NormalSpring", "ForceHistory", "Sensor", "Scene", "QUANTITIES", "DIRECTIONS"]
@@ -116,12 +117,7 @@ class ForceHistory:
     direction: str = "axial"
 
     def __post_init__(self):
-        t = as_float_array("times", self.times, minimum=0.0)
-        f = as_float_array("forces", self.forces)
-        if t.size != f.size:
-            raise ValueError(f"times and forces must have one length; got {t.size}, {f.size}")
-        if np.any(np.diff(t) <= 0):
-            raise ValueError("times must be strictly increasing")
+        t, f = checked_history(self.times, self.forces, values_name="forces")
         if self.direction not in DIRECTIONS:
             raise ValueError(f"direction={self.direction!r} must be one of {DIRECTIONS}")
         if not isinstance(self.particle, (int, np.integer)) or isinstance(self.particle, bool):
@@ -131,10 +127,7 @@ class ForceHistory:
 
     def sampled(self, dt: float, steps: int) -> np.ndarray:
         """The force at t_n = n dt, n = 0..steps (N)."""
-        tn = np.arange(steps + 1) * dt
-        out = np.interp(tn, self.times, self.forces, left=self.forces[0], right=0.0)
-        out[tn > self.times[-1]] = 0.0
-        return out
+        return sample_history(self.times, self.forces, dt, steps)
 
 
 @dataclass(frozen=True)
@@ -192,7 +185,7 @@ class Scene:
             if not isinstance(e, EFFECT_TYPES):
                 raise TypeError(f"effect {e!r} is not one of {[t.__name__ for t in EFFECT_TYPES]}")
         kinds = [type(e) for e in effects]
-        dup = {k.__name__ for k in kinds if kinds.count(k) > 1}
+        dup = {k.__name__ for k in kinds if kinds.count(k) > 1 and not getattr(k, "repeatable", False)}
         if dup:
             raise ValueError(f"effects list {sorted(dup)} more than once")
         if Friction in kinds and StrengthLimits not in kinds:
@@ -200,6 +193,14 @@ class Scene:
                              "(a bonded contact never slips)")
         if Friction in kinds and ShearSpring not in kinds:
             raise ValueError("Friction limits the shear force and needs ShearSpring")
+        imposed = [i for e in effects for i in getattr(e, "imposed_particles", ())]
+        for i in imposed:
+            if i >= p.count:
+                raise ValueError(f"a held or driven particle {i} does not exist (the scene has "
+                                 f"particles 0..{p.count - 1})")
+        twice = sorted({i for i in imposed if imposed.count(i) > 1})
+        if twice:
+            raise ValueError(f"particles {twice} are held or driven by more than one effect")
         object.__setattr__(self, "effects", effects)
         for name in ("excitations", "sensors"):
             items = tuple(getattr(self, name))

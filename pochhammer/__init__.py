@@ -3,15 +3,20 @@
 The Pochhammer-Chree root tracer for the longitudinal modes L(0,n): every branch,
 phase and group velocity, with mpmath as the high-precision check.
 
+``import pochhammer`` is light: the compiled tracer (Numba) and SciPy's root finders are
+loaded when a function that needs them is first used. The study pipeline, the benchmarks
+and the command line live in the subpackages :mod:`pochhammer.study` and
+:mod:`pochhammer.bench` and in :mod:`pochhammer.cli`; they are the only code that uses
+``pochhammer``, ``signals`` and ``dem`` together.
+
 >>> import pochhammer
 >>> curves = pochhammer.dispersion(pochhammer.PAPER_ROD, [50e3, 100e3, 150e3])
 """
 
-from ._api import cutoff_frequencies, dispersion, group_velocity, modes_at, phase_velocity
-from ._determinant import determinant
-from ._results import Branch, DispersionCurves, ModeSet
-from ._rod import PAPER_ROD, Rod
-from ._tracer import RTOL, TracerError
+from importlib import import_module
+
+from ._rod import Rod
+from .knak2022 import ROD as PAPER_ROD
 
 __all__ = [
     "Rod", "PAPER_ROD", "determinant", "modes_at", "dispersion", "phase_velocity",
@@ -20,3 +25,24 @@ __all__ = [
 ]
 
 __version__ = "0.1.0"
+
+# public name -> the private module that defines it (imported on first use)
+_LAZY = {
+    "determinant": "._determinant",
+    "modes_at": "._api", "dispersion": "._api", "phase_velocity": "._api",
+    "group_velocity": "._api", "cutoff_frequencies": "._api",
+    "DispersionCurves": "._results", "Branch": "._results", "ModeSet": "._results",
+    "TracerError": "._tracer", "RTOL": "._tracer",
+}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        value = getattr(import_module(_LAZY[name], __name__), name)
+        globals()[name] = value  # later look-ups skip this function
+        return value
+    raise AttributeError(f"module 'pochhammer' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

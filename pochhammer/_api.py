@@ -9,7 +9,7 @@ import numpy as np
 from ._results import Branch, DispersionCurves, ModeSet
 from ._rod import Rod
 from ._tracer import RTOL, Roots, cutoffs_dimensionless, solve_roots
-from ._validation import as_float_array, require_finite
+from .checks import as_float_array, require_finite
 
 __all__ = ["modes_at", "dispersion", "phase_velocity", "group_velocity", "cutoff_frequencies"]
 
@@ -20,11 +20,12 @@ def _check_rod(rod) -> Rod:
     return rod
 
 
-def _roots(rod: Rod, frequencies, rtol, precision, dps, strict) -> tuple[np.ndarray, Roots]:
+def _roots(rod: Rod, frequencies, rtol, precision, dps, strict,
+           progress=False) -> tuple[np.ndarray, Roots]:
     f = as_float_array("frequencies", frequencies, minimum=0.0)
     w = 2.0 * math.pi * f * rod.radius / rod.c_s
     return f, solve_roots(rod.speed_ratio_squared, w, rtol=rtol, precision=precision, dps=dps,
-                          strict=strict)
+                          strict=strict, progress=progress)
 
 
 def _si(rod: Rod, roots: Roots):
@@ -77,10 +78,13 @@ def modes_at(rod: Rod, frequency: float, *, rtol: float = RTOL, precision: str =
 
 
 def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "double",
-               dps: int = 30, strict: bool = True) -> DispersionCurves:
+               dps: int = 30, strict: bool = True,
+               progress: bool | None = False) -> DispersionCurves:
     """Trace every L(0,n) branch of ``rod`` at the given frequencies (Hz, >= 0).
 
-    Options as in :func:`modes_at`. Returns a :class:`DispersionCurves`.
+    Options as in :func:`modes_at`; ``progress`` draws a bar during the mpmath polish
+    (True, or None for "when stderr is a terminal"; default off). Returns a
+    :class:`DispersionCurves`.
 
     Notes
     -----
@@ -96,7 +100,7 @@ def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "d
     ['L(0,1)']
     """
     rod = _check_rod(rod)
-    f, roots = _roots(rod, frequencies, rtol, precision, dps, strict)
+    f, roots = _roots(rod, frequencies, rtol, precision, dps, strict, progress)
     k, vp, vg = _si(rod, roots)
     fq = f[roots.query]
     branches = []

@@ -2,7 +2,9 @@
 
 Dimensionless variables: ``x = k a`` and ``w = omega a / c_s``; the only material
 number is ``r = (c_s/c_p)^2``. With ``A = (alpha a)^2 = r w^2 - x^2`` and
-``B = (beta a)^2 = w^2 - x^2``, Eq. (1) of SPEC section 2 multiplied by ``a^4`` reads
+``B = (beta a)^2 = w^2 - x^2``, the Pochhammer-Chree frequency equation for L(0,n)
+(Pochhammer 1876, Chree 1889; in the form of Knak et al. 2022, Eq. 1) multiplied by
+``a^4`` reads
 
     q [ 2A(B + x^2) f1(A) f1(B) - (B - x^2)^2 f0(A) f1(B) - 4 x^2 A f1(A) f0(B) ]
 

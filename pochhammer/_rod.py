@@ -6,11 +6,9 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 
-from scipy.optimize import brentq
+from .checks import require_in_open_interval, require_positive
 
-from ._validation import require_in_open_interval, require_positive
-
-__all__ = ["Rod", "PAPER_ROD", "rayleigh_speed_ratio", "speed_ratio_squared", "poisson_ratio_of"]
+__all__ = ["Rod", "rayleigh_speed_ratio", "speed_ratio_squared", "poisson_ratio_of"]
 
 
 def speed_ratio_squared(poisson_ratio: float) -> float:
@@ -30,6 +28,8 @@ def rayleigh_speed_ratio(poisson_ratio: float) -> float:
     ``0 < xi < 1``. The function is divided by ``xi^2`` so that the trivial root
     ``xi = 0`` is removed and the bracket ``(0, 1]`` holds exactly one sign change.
     """
+    from scipy.optimize import brentq  # loaded when first needed: import pochhammer stays light
+
     nu = require_in_open_interval("poisson_ratio", poisson_ratio, -1.0, 0.5)
     kinv2 = speed_ratio_squared(nu)
 
@@ -130,7 +130,3 @@ class Rod:
         """The same rod with its radius multiplied by ``factor`` (scaling law tests)."""
         return Rod(self.radius * require_positive("factor", factor), self.density,
                    self.youngs_modulus, self.poisson_ratio)
-
-
-# The study's rod (Knak et al., Materials 15 (2022) 2738): D = 10.2 mm.
-PAPER_ROD = Rod(radius=5.1e-3, density=7850.66, youngs_modulus=208.72e9, poisson_ratio=0.3)

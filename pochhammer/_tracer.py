@@ -16,9 +16,9 @@ from scipy.optimize import brentq
 from . import _kernels as K
 from ._bessel_table import bessel_table
 from ._determinant import combine
-from ._progress import Progress
+from .progress import Progress
 from ._rod import poisson_ratio_of
-from ._validation import as_float_array, require_positive
+from .checks import as_float_array, require_positive
 
 __all__ = ["TracerError", "RTOL", "NEWTON_TOL", "PREDICTOR_TOL", "GAP_FRACTION",
            "MAX_STEP", "MIN_STEP", "INCLUDE_FACTOR", "MPMATH_MAX_SHIFT", "NU_ZERO_TOL", "Roots",
@@ -85,7 +85,7 @@ def cutoffs_dimensionless(r: float, w_limit: float) -> np.ndarray:
     """Exact cutoffs w = omega a / c_s of L(0,2), L(0,3), ... up to ``w_limit``.
 
     At k = 0 the determinant factorises into ``J1(w) = 0`` and
-    ``2 J1(p) - p J0(p) / r = 0`` with ``p = w sqrt(r)`` (SPEC section 2).
+    ``2 J1(p) - p J0(p) / r = 0`` with ``p = w sqrt(r)`` (the frequency equation at k = 0).
     """
     n = int(w_limit / math.pi) + 3
     fam_beta = special.jn_zeros(1, n)
@@ -245,8 +245,12 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
 
 
 def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str = "double",
-                dps: int = 30, strict: bool = True) -> Roots:
-    """Every L(0,n) root at the dimensionless frequencies ``w`` (>= 0)."""
+                dps: int = 30, strict: bool = True, progress: bool | None = False) -> Roots:
+    """Every L(0,n) root at the dimensionless frequencies ``w`` (>= 0).
+
+    ``progress``: draw a bar during the mpmath polish (True, or None for "on a terminal");
+    off by default, since a library call should not write to the terminal unasked.
+    """
     rtol = require_positive("rtol", rtol)
     if not rtol < 1.0:
         raise ValueError(f"rtol={rtol!r} must be < 1")
@@ -271,7 +275,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
                                                            conv, res)
     wq = w[query]
     if precision == "mpmath":
-        with Progress(x.size, f"mpmath polish ({dps} digits)") as prog:
+        with Progress(x.size, f"mpmath polish ({dps} digits)", enabled=progress) as prog:
             for i in range(x.size):
                 if x[i] > 0.0:  # a root at k = 0 is exact already (cutoff or omega = 0)
                     x[i], slope[i], conv[i], res[i] = _mp_polish(x[i], wq[i], r, int(dps))

@@ -1,11 +1,16 @@
 """Command line: ``pochhammer curves``, ``simulate``, ``reproduce``, ``bench tracer|dem``.
 
-Bad input prints one line naming the parameter and exits with status 2.
+Bad input, and any error the package itself raises (:class:`ValueError`,
+:class:`pochhammer.TracerError`, :class:`dem.DEMError`, :class:`pochhammer.study.StudyError`,
+an unwritable file), prints one line and exits with status 2. Ctrl-C prints one line and
+exits with 130. Anything else is a bug: one line saying so and status 1 (set
+``POCHHAMMER_TRACEBACK=1`` to see the traceback).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 import numpy as np
@@ -26,7 +31,7 @@ def _float_list(text: str) -> list[float]:
 
 
 def _add_rod_options(p: argparse.ArgumentParser) -> None:
-    from . import PAPER_ROD
+    from .knak2022 import ROD as PAPER_ROD
     g = p.add_argument_group("rod (SI units; defaults: the study's steel rod)")
     g.add_argument("--radius", type=float, default=PAPER_ROD.radius, help="radius a, m (default %(default)s)")
     g.add_argument("--density", type=float, default=PAPER_ROD.density, help="density, kg/m^3 (default %(default)s)")
@@ -43,6 +48,8 @@ def _rod(args):
 
 
 def _build_parser() -> argparse.ArgumentParser:
+    from . import knak2022
+
     parser = _Parser(prog="pochhammer", description="Guided longitudinal waves in elastic rods.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -71,7 +78,8 @@ def _build_parser() -> argparse.ArgumentParser:
                        description="Simulate the study's row (tone burst on the first particle, "
                                    "sensor on the last) and write the far-end signals.")
     _add_rod_options(s)
-    s.add_argument("--length", type=float, default=1.0, help="rod length, m (default %(default)s)")
+    s.add_argument("--length", type=float, default=knak2022.LENGTH,
+                   help="rod length, m (default %(default)s, the study's)")
     s.add_argument("--spacing", type=float, default=1.03,
                    help="centre spacing as a multiple of R (default %(default)s)")
     s.add_argument("--frequency", type=float, default=100e3, help="burst centre frequency, Hz (default %(default)s)")
@@ -79,7 +87,7 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="contact stiffness: the study's published E_c, or K_n calibrated by a "
                         "simulated tensile test to E (default %(default)s)")
     s.add_argument("--dt", type=float, default=None, help="time step, s (default: half the stability limit)")
-    s.add_argument("--duration", type=float, default=1.5e-3, help="simulated time, s (default %(default)s)")
+    s.add_argument("--duration", type=float, default=knak2022.DURATION, help="simulated time, s (default %(default)s)")
     s.add_argument("--amplitude", type=float, default=1.0, help="burst force amplitude, N (default %(default)s)")
     s.add_argument("--csv", metavar="FILE", help="far-end time_s,displacement_m,velocity_m_s")
     s.add_argument("--plot", metavar="FILE.png", help="plot of the far-end velocity")
@@ -108,7 +116,7 @@ def _build_parser() -> argparse.ArgumentParser:
     b.add_argument("target", choices=("tracer", "dem"), help="what to benchmark")
     b.add_argument("--json", metavar="FILE", help="write the table as JSON")
     b.add_argument("--plot", metavar="FILE.png", default=None,
-                   help="error-versus-time plot (default bench_TARGET.png)")
+                   help="save the error-versus-time plot (none unless asked)")
     b.add_argument("--repeats", type=int, default=5, help="timed runs per row; the median is quoted (default %(default)s)")
     b.add_argument("--quick", action="store_true", help="fewer rows and a cheaper reference (smoke test)")
     b.set_defaults(func=_cmd_bench)
@@ -133,7 +141,7 @@ def _cmd_curves(args) -> int:
     rod = _rod(args)
     f = _frequencies(args)
     curves = dispersion(rod, f, rtol=RTOL if args.rtol is None else args.rtol,
-                        precision=args.precision, dps=args.dps)
+                        precision=args.precision, dps=args.dps, progress=None)
     print(f"rod: a = {rod.radius:g} m, rho = {rod.density:g} kg/m^3, E = {rod.youngs_modulus:g} Pa, "
           f"nu = {rod.poisson_ratio:g}")
     print(f"speeds (m/s): c_p = {rod.c_p:.2f}, c_s = {rod.c_s:.2f}, c_0 = {rod.c_bar:.2f}, "
@@ -150,36 +158,35 @@ def _cmd_curves(args) -> int:
     if args.json:
         print(f"wrote {curves.to_json(args.json)}")
     if args.plot:
-        _save_plot(args.plot, curves.plot,
-                   f"L(0,n) of a rod, a = {rod.radius * 1e3:g} mm, nu = {rod.poisson_ratio:g}")
+        _save_plot(args.plot, lambda fig: curves.plot(ax=fig.subplots(2, 1, sharex=True)),
+                   f"L(0,n) of a rod, a = {rod.radius * 1e3:g} mm, nu = {rod.poisson_ratio:g}",
+                   size=(7, 6.4))
     return 0
 
 
-def _save_plot(path, draw, title):
-    """Draw with ``draw()`` on a new figure (no screen needed), title it, save to ``path``."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def _save_plot(path, draw, title, *, size=(7, 3.4)):
+    """Draw with ``draw(fig)`` on a new matplotlib Figure (no pyplot, no screen, no backend
+    chosen), title it and save it to ``path``."""
+    from matplotlib.figure import Figure
 
-    draw()
-    plt.gcf().suptitle(title)
-    plt.tight_layout()
-    plt.savefig(path, dpi=120)
-    plt.close("all")
+    fig = Figure(figsize=size)
+    draw(fig)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
     print(f"wrote {path}")
 
 
 def _cmd_simulate(args) -> int:
     import dem
-    from pochhammer._validation import require_finite, require_positive
+
+    from .checks import require_finite, require_positive
+    from .study import model_stiffness
 
     rod = _rod(args)
     require_positive("--frequency", args.frequency)
     require_finite("--amplitude", args.amplitude)
-    if args.stiffness == "published" and args.spacing not in dem.PUBLISHED_CONTACT_MODULUS:
-        raise ValueError(f"--spacing={args.spacing} has no published contact parameter; "
-                         f"the study gives {sorted(dem.PUBLISHED_CONTACT_MODULUS)}")
-    kn, _ = dem.model_stiffness(rod, args.spacing, args.stiffness, length=args.length, modulus=False)
+    kn, _ = model_stiffness(rod, args.spacing, args.stiffness, length=args.length, modulus=False)
     scene = dem.study_row(rod, args.spacing, contact_stiffness=kn, length=args.length)
     dt = dem.resolve_dt(scene, args.dt)
     scene = scene.with_(excitations=(dem.tone_burst_force(0, args.frequency, dt,
@@ -194,13 +201,13 @@ def _cmd_simulate(args) -> int:
         res.to_csv(args.csv, header=["time_s", "displacement_m", "velocity_m_s"])
         print(f"wrote {args.csv}")
     if args.plot:
-        _save_plot(args.plot, lambda: res.plot(index=1),
+        _save_plot(args.plot, lambda fig: res.plot(fig.subplots(), index=1),
                    f"far end, d = {args.spacing}R, f = {args.frequency / 1e3:g} kHz, {args.stiffness} K_n")
     return 0
 
 
 def _cmd_reproduce(args) -> int:
-    from .reproduce import StudyConfig, make_executor, run_study
+    from .study import StudyConfig, make_executor, run_study
 
     kw = {}
     if args.spacings is not None:
@@ -210,7 +217,7 @@ def _cmd_reproduce(args) -> int:
     cfg = StudyConfig(stiffness=args.stiffness, search=not args.no_search, **kw)
     ex = make_executor(args.scheduler) if args.scheduler else None
     try:
-        run_study(cfg, args.out, executor=ex)
+        run_study(cfg, args.out, executor=ex, progress=None, stream=sys.stdout)
     finally:
         if ex is not None:
             ex.shutdown()
@@ -221,28 +228,48 @@ def _cmd_reproduce(args) -> int:
 def _cmd_bench(args) -> int:
     if args.repeats < 1:
         raise ValueError(f"--repeats={args.repeats} must be >= 1")
-    if args.target == "dem":
-        from dem.bench import run_dem_benchmark
-        run_dem_benchmark(json_path=args.json, plot_path=args.plot or "bench_dem.png",
-                          repeats=args.repeats, quick=args.quick)
-        return 0
-    from .bench import run_tracer_benchmark
-    run_tracer_benchmark(json_path=args.json, plot_path=args.plot or "bench_tracer.png",
-                         repeats=args.repeats, quick=args.quick)
+    from . import bench
+
+    run = bench.run_dem_benchmark if args.target == "dem" else bench.run_tracer_benchmark
+    run(json_path=args.json, plot_path=args.plot, repeats=args.repeats, quick=args.quick)
     return 0
+
+
+def _package_errors() -> tuple:
+    """The exceptions the package raises on purpose: the user's input or an outcome the
+    package refuses to return (a root it cannot guarantee, a failed kernel or calibration,
+    a study with nothing to report), and files that cannot be written."""
+    from dem import DEMError
+
+    from ._tracer import TracerError
+    from .study import StudyError
+
+    return (ValueError, OSError, TracerError, DEMError, StudyError)
+
+
+def _first_line(exc: BaseException) -> str:
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
 
 
 def main(argv=None) -> int:
     """Entry point of the ``pochhammer`` command."""
     parser = _build_parser()
     args = parser.parse_args(argv)
-    from ._tracer import TracerError
     try:
         return args.func(args)
-    except (ValueError, TypeError, TracerError, OSError, RuntimeError) as exc:
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        print(f"pochhammer {args.command}: error: {msg}", file=sys.stderr)
+    except KeyboardInterrupt:
+        print(f"pochhammer {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except _package_errors() as exc:
+        print(f"pochhammer {args.command}: error: {_first_line(exc)}", file=sys.stderr)
         return 2
+    except Exception as exc:  # a bug, not the user's error: say so, never as status 2
+        if os.environ.get("POCHHAMMER_TRACEBACK"):
+            raise
+        print(f"pochhammer {args.command}: internal error ({type(exc).__name__}: {_first_line(exc)});"
+              " this is a bug, please report it (POCHHAMMER_TRACEBACK=1 shows the traceback)",
+              file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,4 +1,5 @@
-"""Envelopes, correlation and residuals (SPEC section 4)."""
+"""Envelopes, correlation and residuals (Knak et al. 2022: envelopes by the Hilbert
+transform, PCC of envelopes, RSS of velocities against theory)."""
 
 from __future__ import annotations
 

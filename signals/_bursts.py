@@ -1,10 +1,10 @@
-"""Tone bursts and their spectrum (SPEC section 4)."""
+"""Tone bursts (Hann-windowed sines, the excitation of Knak et al. 2022) and their spectrum."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from pochhammer._validation import require_positive
+from pochhammer.checks import require_positive
 
 __all__ = ["tone_burst", "tone_burst_spectrum", "burst_duration", "DEFAULT_CYCLES"]
 

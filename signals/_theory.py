@@ -1,12 +1,16 @@
-"""Theoretical far-end signals of a rod that obeys the Pochhammer-Chree dispersion (SPEC 5)."""
+"""Theoretical far-end signals of a rod that obeys the Pochhammer-Chree dispersion.
+
+The burst's spectrum carried along the rod by exp(-i k(omega) x), k from the tracer,
+with the free-end echoes as further transits x = L, 3L, 5L, ..."""
 
 from __future__ import annotations
 
 import numpy as np
 from scipy import fft as sfft
 
-from pochhammer import Rod, dispersion
-from pochhammer._validation import as_float_array, require_positive
+import pochhammer
+from pochhammer import Rod
+from pochhammer.checks import as_float_array, require_positive
 
 from ._bursts import DEFAULT_CYCLES, tone_burst_spectrum
 
@@ -26,7 +30,9 @@ def _fft_grid(t, dt):
 
 def _l01_wavenumber(rod: Rod, omega):
     """k (rad/m) of L(0,1) at the angular frequencies ``omega`` (ascending), by the tracer."""
-    b1 = dispersion(rod, np.asarray(omega) / (2 * np.pi)).branch(1)
+    # pochhammer.dispersion is looked up here, not imported above: the compiled tracer
+    # loads only when a theoretical signal is made, so `import signals` stays light
+    b1 = pochhammer.dispersion(rod, np.asarray(omega) / (2 * np.pi)).branch(1)
     return b1.wavenumber[np.argsort(b1.frequency)]
 
 

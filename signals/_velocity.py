@@ -1,4 +1,5 @@
-"""Peak-to-peak group velocity from a sensor signal (SPEC section 4)."""
+"""Peak-to-peak group velocity from a sensor signal (the method of Knak et al. 2022:
+the time between the envelope peaks of the direct arrival and its first echo)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pochhammer._validation import as_float_array, require_finite, require_positive
+from pochhammer.checks import as_float_array, require_finite, require_positive
 
 from ._analysis import DegenerateSignalWarning, envelope
 

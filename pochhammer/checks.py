@@ -1,7 +1,19 @@
-"""Input checks shared by the three packages.
+"""Argument checks shared by ``pochhammer``, ``signals`` and ``dem`` (public).
 
 Every check raises :class:`ValueError` whose message names the parameter, the value it
-got and what is allowed, so that the CLI can print it as one line.
+got and what is allowed, so that a caller (the CLI among them) can show it as one line.
+The libraries above the tracer use these checks rather than private ones of their own,
+so that one rule is written once.
+
+Examples
+--------
+>>> from pochhammer.checks import require_positive
+>>> require_positive("radius", 5.1e-3)
+0.0051
+>>> require_positive("radius", -1.0)
+Traceback (most recent call last):
+...
+ValueError: radius=-1.0 must be > 0
 """
 
 from __future__ import annotations

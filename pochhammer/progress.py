@@ -1,15 +1,22 @@
-"""A minimal terminal progress bar (stderr, only when it is a terminal)."""
+"""A minimal terminal progress bar (stderr, only when it is a terminal).
+
+Library functions draw it only when their caller asks (``progress=True``); the command
+line asks for it, so long work shows progress on a terminal and nothing in a log.
+"""
 
 from __future__ import annotations
 
 import sys
 import time
 
+__all__ = ["Progress"]
+
 
 class Progress:
     """``with Progress(total, "label") as p: p.advance()`` draws a bar on a terminal.
 
-    Off a terminal (pipes, CI, tests) it draws nothing, so logs stay clean.
+    ``enabled``: True draws, False does not, None (default) draws only when ``stream``
+    (default stderr) is a terminal, so pipes, CI logs and tests stay clean.
     """
 
     def __init__(self, total: int, label: str = "", *, stream=None, enabled: bool | None = None):

@@ -22,21 +22,28 @@ import time
 
 import numpy as np
 
-from pochhammer import PAPER_ROD
-from pochhammer._benchutil import finish_loglog, median_warm, write_outputs
-from pochhammer._progress import Progress
+from dem import (NearestNeighbours, NormalSpring, OverlapRemoval, Particles, Scene, Sensor,
+                 burst_response, critical_timestep, modal_response, modal_signals, row_geometry,
+                 simulate, study_row, tone_burst_force)
+from signals import tone_burst
 
-from ._engine import critical_timestep, modal_response, modal_signals, simulate
-from ._scene import Particles, NearestNeighbours, NormalSpring, Scene, Sensor
-from ._effects import OverlapRemoval
-from ._study import (PUBLISHED_CONTACT_MODULUS, STUDY_SPACINGS, burst_response, row_geometry,
-                     study_row, tone_burst_force)
+from .. import knak2022
+from ..progress import Progress
+from ._common import check_output_paths, finish_loglog, loglog_axes, median_warm, write_outputs
 
 __all__ = ["run_dem_benchmark", "study_sweep"]
 
-STUDY_DT = 5e-8
-STUDY_DURATION = 1.5e-3
-STUDY_FREQUENCIES = tuple(np.arange(50e3, 150e3 + 1, 10e3))
+ROD = knak2022.ROD
+STUDY_DT = knak2022.DT
+STUDY_DURATION = knak2022.DURATION
+STUDY_FREQUENCIES = knak2022.FREQUENCIES
+STUDY_LENGTH = knak2022.LENGTH
+
+
+def _row(s, **kw):
+    """The paper's row at spacing s with its published contact modulus."""
+    return study_row(ROD, s, length=STUDY_LENGTH,
+                     contact_modulus=knak2022.published_contact_modulus(s), **kw)
 
 
 def _median(fn, repeats):
@@ -45,14 +52,13 @@ def _median(fn, repeats):
 
 def study_sweep(method: str = "convolution", *, dt: float = STUDY_DT,
                 duration: float = STUDY_DURATION, frequencies=STUDY_FREQUENCIES,
-                spacings=STUDY_SPACINGS):
+                spacings=knak2022.SPACINGS):
     """Far-end velocity of every (spacing, frequency) run: dict spacing -> (n_f, steps+1)."""
     from concurrent.futures import ThreadPoolExecutor
 
     def one(s):
-        n = row_geometry(PAPER_ROD, s).particle_count
-        scene = study_row(PAPER_ROD, s, contact_modulus=PUBLISHED_CONTACT_MODULUS[s],
-                          sensors=(Sensor(n - 1, "velocity"),))
+        n = row_geometry(ROD, s, length=STUDY_LENGTH).particle_count
+        scene = _row(s, sensors=(Sensor(n - 1, "velocity"),))
         if method == "direct":
             return np.asarray([simulate(scene.with_(excitations=(tone_burst_force(0, f, dt),)),
                                         duration=duration, dt=dt).signal(0) for f in frequencies])
@@ -65,7 +71,7 @@ def study_sweep(method: str = "convolution", *, dt: float = STUDY_DT,
 
 def _dt_sweep(repeats, quick):
     s = 1.03
-    scene = study_row(PAPER_ROD, s, contact_modulus=PUBLISHED_CONTACT_MODULUS[s])
+    scene = _row(s)
     n = scene.particles.count
     scene = scene.with_(sensors=(Sensor(n - 1, "velocity"),))
     limit = critical_timestep(scene)
@@ -73,7 +79,6 @@ def _dt_sweep(repeats, quick):
     T = 5 / f
     rows = []
     fracs = [STUDY_DT / limit, 0.1, 0.3, 0.6, 0.95] if not quick else [0.1, 0.6]
-    from signals import tone_burst
     x, wq = np.polynomial.legendre.leggauss(2000)
     tq = 0.5 * T * (x + 1)
     wgt = 0.5 * T * wq * tone_burst(tq, f)
@@ -110,7 +115,7 @@ def _dt_sweep(repeats, quick):
 
 
 def _cold_sweep_time():
-    code = ("import time;t=time.perf_counter();from dem.bench import study_sweep;"
+    code = ("import time;t=time.perf_counter();from pochhammer.bench.dem import study_sweep;"
             "study_sweep('convolution');print(time.perf_counter()-t)")
     with tempfile.TemporaryDirectory() as cache:
         p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -145,9 +150,9 @@ def _yade_seconds_per_run():
     exe = shutil.which("yade")
     if exe is None:
         return None
-    g = row_geometry(PAPER_ROD, 1.03)
+    g = row_geometry(ROD, 1.03, length=STUDY_LENGTH)
     script = _YADE_SCRIPT.format(R=g.radius, d=g.spacing, N=g.particle_count, rho=g.particle_density,
-                                 Ec=PUBLISHED_CONTACT_MODULUS[1.03], dt=STUDY_DT,
+                                 Ec=knak2022.published_contact_modulus(1.03), dt=STUDY_DT,
                                  steps=int(round(STUDY_DURATION / STUDY_DT)))
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "chain.py")
@@ -174,11 +179,7 @@ def _particle_steps(n=100_000, steps=2000):
 
 
 def _plot(result, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    fig, ax = loglog_axes()
     for method, label in (("verlet", "velocity Verlet, dt from 5e-8 s to 0.95 of the limit"),
                           ("modal", "exact modal propagator (no stability limit)")):
         rows = [r for r in result["dt_sweep"] if r.get("method", "verlet") == method]
@@ -192,9 +193,12 @@ def _plot(result, path):
 
 
 def run_dem_benchmark(*, json_path=None, plot_path=None, repeats: int = 5, quick: bool = False,
-                      stream=None) -> dict:
+                      stream=None, progress: bool | None = None) -> dict:
+    """Run the DEM benchmark, print its table, write JSON and a plot only where a path is
+    given. ``progress``: a bar on stderr (True, False, or None for "on a terminal")."""
+    check_output_paths(json_path=json_path, plot_path=plot_path)
     stream = stream if stream is not None else sys.stdout
-    with Progress(4, "dem benchmark") as prog:
+    with Progress(4, "dem benchmark", enabled=progress) as prog:
         rows, limit = _dt_sweep(max(1, min(repeats, 3)), quick)
         prog.advance()
         conv_warm = _median(lambda: study_sweep("convolution"), repeats)

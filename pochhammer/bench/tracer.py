@@ -27,7 +27,7 @@ from scipy.optimize import brentq
 
 from ._benchutil import finish_loglog, median_warm, write_outputs
 from ._determinant import scaled_value
-from ._progress import Progress
+from .progress import Progress
 from ._rod import PAPER_ROD, speed_ratio_squared
 from ._tracer import _mp_polish, solve_roots
 
@@ -44,9 +44,10 @@ PLAIN_GRID = 400
 
 
 def _workloads(quick: bool):
-    r1 = PAPER_ROD.speed_ratio_squared
-    f1 = np.arange(50e3, 150e3 + 1, 10e3)
-    w1 = 2 * math.pi * f1 * PAPER_ROD.radius / PAPER_ROD.c_s
+    rod = knak2022.ROD
+    r1 = rod.speed_ratio_squared
+    f1 = np.asarray(knak2022.FREQUENCIES)
+    w1 = 2 * math.pi * f1 * rod.radius / rod.c_s
     nu = 0.3
     r2 = speed_ratio_squared(nu)
     w2 = np.linspace(0.01, 20.0, 100 if quick else 1000)
@@ -114,19 +115,22 @@ def _cold_times(quick: bool) -> dict:
 
 
 def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
-                         quick: bool = False, stream=None) -> dict:
-    """Run the benchmark, print the table, optionally write JSON and a plot."""
+                         quick: bool = False, stream=None, progress: bool | None = None) -> dict:
+    """Run the benchmark, print the table, write JSON and a plot only where a path is given.
+
+    ``progress``: a bar on stderr (True, False, or None for "when it is a terminal")."""
+    check_output_paths(json_path=json_path, plot_path=plot_path)
     stream = stream if stream is not None else sys.stdout
     loads = _workloads(quick)
     refs = {}
     total = sum(solve_roots(r, w).x.size for r, w, _ in loads.values())
-    with Progress(total, "mpmath reference") as prog:
+    with Progress(total, "mpmath reference", enabled=progress) as prog:
         for name, (r, w, l01) in loads.items():
             refs[name] = _reference(r, w, l01, prog)
     rows = []
     dps_list = MPMATH_DPS[:1] if quick else MPMATH_DPS
     n_rows = len(loads) * (len(TOLERANCES) + len(dps_list)) + 1
-    with Progress(n_rows, "benchmark") as prog:
+    with Progress(n_rows, "benchmark", enabled=progress) as prog:
         for name, (r, w, l01) in loads.items():
             ref = refs[name]
             for rtol in TOLERANCES:
@@ -195,11 +199,7 @@ def _print_table(result, stream):
 
 
 def _plot(result, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    fig, ax = loglog_axes()
     marks = {"tracer": "o-", "tracer+mpmath": "s", "plain scipy": "^"}
     for wl in ("W1", "W2"):
         for method, mk in marks.items():

@@ -1,0 +1,30 @@
+"""The study of Knak et al. (2022) reproduced and taken further (the application layer).
+
+This subpackage, :mod:`pochhammer.bench` and :mod:`pochhammer.cli` are the only code that
+uses the tracer, ``signals`` and ``dem`` together. Its steps pass frozen values:
+:class:`StudyConfig` in, :class:`ModelVelocities` and :class:`ModelResult` per model,
+:class:`StudyResult` out (``study.json`` is its :meth:`StudyResult.to_dict`).
+
+>>> from pochhammer.study import StudyConfig
+>>> StudyConfig().spacings
+(0.95, 1.03, 1.05, 1.15)
+"""
+
+from .config import STIFFNESS_CHOICES, THEORY_DT, StudyConfig
+from .executors import DaskExecutor, SerialExecutor, make_executor
+from .models import (STIFFNESS_SOURCES, ModelProperties, long_wave_speed, model_stiffness,
+                     model_velocities, properties_table)
+from .pipeline import run_study, theory_velocities
+from .report import OUTPUT_FILES, PROPERTY_COLUMNS, print_tables, write_outputs
+from .results import (ModelResult, ModelVelocities, SearchPoint, SensitivityRow, StudyError,
+                      StudyResult)
+from .search import rss_at, sensitivity_rows, spacing_search
+
+__all__ = [
+    "StudyConfig", "STIFFNESS_CHOICES", "THEORY_DT", "run_study", "theory_velocities",
+    "StudyResult", "ModelResult", "ModelVelocities", "SearchPoint", "SensitivityRow",
+    "StudyError", "model_stiffness", "model_velocities", "properties_table", "ModelProperties",
+    "long_wave_speed", "STIFFNESS_SOURCES", "spacing_search", "sensitivity_rows", "rss_at",
+    "make_executor", "SerialExecutor", "DaskExecutor", "print_tables", "write_outputs",
+    "PROPERTY_COLUMNS", "OUTPUT_FILES",
+]

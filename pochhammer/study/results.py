@@ -1,0 +1,222 @@
+"""The study's typed results: frozen values with documented fields, written as JSON.
+
+Every velocity is in m/s, every RSS in (m/s)^2, stiffness in N/m, moduli in Pa. A
+velocity that could not be measured is NaN (``null`` in JSON) with its reason in
+``flags``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .config import StudyConfig
+
+__all__ = ["ModelVelocities", "ModelResult", "SearchPoint", "SensitivityRow", "StudyResult",
+           "StudyError", "json_safe"]
+
+
+class StudyError(RuntimeError):
+    """The study cannot give the result asked for (e.g. no searched spacing could be measured)."""
+
+
+def json_safe(obj):
+    """Plain Python for JSON: tuples and arrays as lists, non-finite floats as None."""
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, dict):
+        return {k: json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple, np.ndarray)):
+        return [json_safe(v) for v in obj]
+    return obj
+
+
+@dataclass(frozen=True, eq=False)
+class ModelVelocities:
+    """Peak-to-peak velocities of one DEM row at each frequency.
+
+    Attributes
+    ----------
+    velocities_m_s : tuple of float
+        One per frequency of the study; NaN where not measured.
+    flags : tuple of str
+        Why a velocity was not measured ("" where it was).
+    travel_length : float
+        Source-to-sensor distance (N - 1) d, m.
+    particle_count : int
+    particle_density : float
+        rho_p, kg/m^3.
+    signals : ndarray (n_frequencies, steps + 1) or None
+        Far-end velocity, m/s, kept only when asked (for PCC and plots).
+    times : ndarray (steps + 1,) or None
+        Their time base, s.
+    """
+
+    velocities_m_s: tuple
+    flags: tuple
+    travel_length: float
+    particle_count: int
+    particle_density: float
+    signals: np.ndarray | None = field(default=None, repr=False)
+    times: np.ndarray | None = field(default=None, repr=False)
+
+
+@dataclass(frozen=True, eq=False)
+class ModelResult:
+    """One (spacing, stiffness source) model of the study.
+
+    Attributes
+    ----------
+    spacing_over_radius : float
+        d / R.
+    stiffness_source : {"published", "calibrated"}
+    contact_stiffness : float
+        K_n, N/m.
+    contact_modulus : float
+        E_c = K_n / R, Pa.
+    youngs_modulus_dem : float
+        E_DEM of the simulated tensile test, Pa.
+    velocities : ModelVelocities
+    rss : float
+        Sum over every frequency of (v - c_g)^2, (m/s)^2; NaN if a velocity is missing.
+    rss_measured : float
+        The same over the measured frequencies only, (m/s)^2.
+    frequencies_measured : int
+        How many frequencies ``rss_measured`` is taken over.
+    pcc : tuple of float
+        PCC of the envelopes of the DEM and theoretical far-end signals per frequency.
+    """
+
+    spacing_over_radius: float
+    stiffness_source: str
+    contact_stiffness: float
+    contact_modulus: float
+    youngs_modulus_dem: float
+    velocities: ModelVelocities
+    rss: float
+    rss_measured: float
+    frequencies_measured: int
+    pcc: tuple
+
+    def to_dict(self, frequencies_hz) -> dict:
+        v = self.velocities
+        return dict(velocities_m_s=list(v.velocities_m_s), flags=list(v.flags),
+                    travel_length=v.travel_length, particle_count=v.particle_count,
+                    particle_density=v.particle_density,
+                    spacing_over_radius=self.spacing_over_radius,
+                    stiffness_source=self.stiffness_source,
+                    contact_stiffness=self.contact_stiffness, contact_modulus=self.contact_modulus,
+                    youngs_modulus_dem=self.youngs_modulus_dem,
+                    frequencies_hz=[float(f) for f in frequencies_hz], rss=self.rss,
+                    rss_measured=self.rss_measured, frequencies_measured=self.frequencies_measured,
+                    pcc=list(self.pcc))
+
+
+@dataclass(frozen=True)
+class SearchPoint:
+    """One spacing of the search, K_n calibrated there: RSS (m/s)^2 (inf if unmeasurable
+    during the golden-section refinement, NaN on the grid), K_n (N/m), velocities (m/s)."""
+
+    spacing_over_radius: float
+    rss: float
+    contact_stiffness: float
+    velocities_m_s: tuple
+
+
+@dataclass(frozen=True)
+class SensitivityRow:
+    """RSS (m/s)^2 of a spacing whose calibrated K_n is changed by ``youngs_modulus_change``
+    (relative, so E_DEM changes by the same fraction)."""
+
+    spacing_over_radius: float
+    youngs_modulus_change: float
+    rss: float
+
+
+@dataclass(frozen=True, eq=False)
+class StudyResult:
+    """Everything the study found; :meth:`to_dict` is what ``study.json`` holds.
+
+    Attributes
+    ----------
+    config : StudyConfig
+    theory_group_velocity_m_s : tuple of float
+        Pochhammer-Chree L(0,1) group velocity at each frequency.
+    theory_peak_to_peak_m_s : tuple of float
+        The extractor run on the theoretical signals (its own bias against c_g).
+    models : tuple of ModelResult
+    optimum : SearchPoint or None
+        The best spacing of the search (None without ``config.search``).
+    spacing_search : tuple of SearchPoint
+        The search grid.
+    sensitivity : tuple of SensitivityRow
+    """
+
+    config: StudyConfig
+    theory_group_velocity_m_s: tuple
+    theory_peak_to_peak_m_s: tuple
+    models: tuple
+    optimum: SearchPoint | None
+    spacing_search: tuple
+    sensitivity: tuple
+
+    @property
+    def extractor_bias_m_s(self) -> tuple:
+        """Extractor on theory minus c_g, per frequency, m/s."""
+        return tuple(float(a - b) for a, b in zip(self.theory_peak_to_peak_m_s,
+                                                  self.theory_group_velocity_m_s))
+
+    def best(self, source: str):
+        """The spacing (d/R) of the smallest RSS among the models of ``source``."""
+        ranked = sorted((m for m in self.models if m.stiffness_source == source),
+                        key=lambda m: (not math.isfinite(m.rss), m.rss))
+        return ranked[0].spacing_over_radius if ranked else None
+
+    @property
+    def sensitivity_ranking(self) -> dict:
+        """For each stiffness change (key "+0.01" etc.), the spacings by increasing RSS."""
+        out = {}
+        for dlt in self.config.sensitivity:
+            rows = sorted((x for x in self.sensitivity if x.youngs_modulus_change == dlt),
+                          key=lambda x: x.rss)
+            out[f"{dlt:+.2f}"] = [x.spacing_over_radius for x in rows]
+        return out
+
+    def model(self, spacing_over_radius: float, source: str) -> ModelResult:
+        """The model of one spacing and stiffness source; KeyError if not run."""
+        for m in self.models:
+            if m.spacing_over_radius == spacing_over_radius and m.stiffness_source == source:
+                return m
+        raise KeyError(f"no model {spacing_over_radius}R with {source!r} stiffness in this study")
+
+    def to_dict(self) -> dict:
+        """JSON-ready form (NaN and inf as None), the layout of ``study.json``."""
+        cfg = self.config
+        rod = cfg.rod
+        out = dict(
+            rod=dict(radius_m=rod.radius, density_kg_m3=rod.density,
+                     youngs_modulus_pa=rod.youngs_modulus, poisson_ratio=rod.poisson_ratio,
+                     length_m=cfg.length),
+            dt_s=cfg.dt, duration_s=cfg.duration, frequencies_hz=list(cfg.frequencies),
+            theory_group_velocity_m_s=list(self.theory_group_velocity_m_s),
+            theory_peak_to_peak_m_s=list(self.theory_peak_to_peak_m_s),
+            extractor_bias_m_s=list(self.extractor_bias_m_s),
+            models=[m.to_dict(cfg.frequencies) for m in self.models],
+            optimum=(dict(spacing_over_radius=self.optimum.spacing_over_radius, rss=self.optimum.rss,
+                          contact_stiffness=self.optimum.contact_stiffness,
+                          velocities_m_s=list(self.optimum.velocities_m_s))
+                     if self.optimum else None),
+            spacing_search=[dict(spacing_over_radius=p.spacing_over_radius, rss=p.rss,
+                                 contact_stiffness=p.contact_stiffness) for p in self.spacing_search],
+            sensitivity=[dict(spacing_over_radius=r.spacing_over_radius,
+                              youngs_modulus_change=r.youngs_modulus_change, rss=r.rss)
+                         for r in self.sensitivity],
+            sensitivity_ranking=self.sensitivity_ranking if cfg.search else {},
+        )
+        for src in cfg.sources:
+            out[f"best_{src}"] = self.best(src)
+        return json_safe(out)
