@@ -8,7 +8,7 @@ import numpy as np
 
 from ._results import Branch, DispersionCurves, ModeSet
 from ._rod import Rod
-from ._tracer import RTOL, Roots, cutoffs_dimensionless, solve_roots
+from ._tracer import MAX_ITER, RTOL, Roots, cutoffs_dimensionless, solve_roots
 from .checks import as_float_array, require_finite
 
 __all__ = ["modes_at", "dispersion", "phase_velocity", "group_velocity", "cutoff_frequencies"]
@@ -20,12 +20,12 @@ def _check_rod(rod) -> Rod:
     return rod
 
 
-def _roots(rod: Rod, frequencies, rtol, precision, dps, strict,
-           progress=False) -> tuple[np.ndarray, Roots]:
+def _roots(rod: Rod, frequencies, rtol, precision, dps, strict, progress=False,
+           maxiter=MAX_ITER) -> tuple[np.ndarray, Roots]:
     f = as_float_array("frequencies", frequencies, minimum=0.0)
     w = 2.0 * math.pi * f * rod.radius / rod.c_s
     return f, solve_roots(rod.speed_ratio_squared, w, rtol=rtol, precision=precision, dps=dps,
-                          strict=strict, progress=progress)
+                          strict=strict, progress=progress, maxiter=maxiter)
 
 
 def _si(rod: Rod, roots: Roots):
@@ -39,7 +39,7 @@ def _si(rod: Rod, roots: Roots):
 
 
 def modes_at(rod: Rod, frequency: float, *, rtol: float = RTOL, precision: str = "double",
-             dps: int = 30, strict: bool = True) -> ModeSet:
+             dps: int = 30, strict: bool = True, maxiter: int = MAX_ITER) -> ModeSet:
     """Every propagating longitudinal mode of ``rod`` at one frequency.
 
     Parameters
@@ -56,6 +56,9 @@ def modes_at(rod: Rod, frequency: float, *, rtol: float = RTOL, precision: str =
     strict : bool
         Raise :class:`TracerError` if a root does not converge (default); with False it
         is returned with ``converged`` False.
+    maxiter : int
+        Iteration cap of each root's Newton iteration (default 60); a root that does not
+        meet ``rtol`` within it has not converged.
 
     Returns
     -------
@@ -71,15 +74,15 @@ def modes_at(rod: Rod, frequency: float, *, rtol: float = RTOL, precision: str =
     ('L(0,1)',)
     """
     f = require_finite("frequency", frequency)
-    _, roots = _roots(_check_rod(rod), [f], rtol, precision, dps, strict)
+    _, roots = _roots(_check_rod(rod), [f], rtol, precision, dps, strict, maxiter=maxiter)
     k, vp, vg = _si(rod, roots)
     return ModeSet(f, k, vp, vg, roots.mode, tuple(f"L(0,{n})" for n in roots.mode),
                    roots.converged, roots.residual)
 
 
 def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "double",
-               dps: int = 30, strict: bool = True,
-               progress: bool | None = False) -> DispersionCurves:
+               dps: int = 30, strict: bool = True, progress: bool | None = False,
+               maxiter: int = MAX_ITER) -> DispersionCurves:
     """Trace every L(0,n) branch of ``rod`` at the given frequencies (Hz, >= 0).
 
     Options as in :func:`modes_at`; ``progress`` draws a bar during the mpmath polish
@@ -100,7 +103,7 @@ def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "d
     ['L(0,1)']
     """
     rod = _check_rod(rod)
-    f, roots = _roots(rod, frequencies, rtol, precision, dps, strict, progress)
+    f, roots = _roots(rod, frequencies, rtol, precision, dps, strict, progress, maxiter)
     k, vp, vg = _si(rod, roots)
     fq = f[roots.query]
     branches = []

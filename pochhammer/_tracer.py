@@ -47,7 +47,8 @@ INCLUDE_FACTOR = 1.25
 #: nu = 0 form differ from the true ones by O(nu) relative (a backward error of about
 #: nu / 4), below RTOL. The general form is tested robust from 1e-13 up.
 NU_ZERO_TOL = 1e-13
-#: Iteration cap of every Newton iteration.
+#: Iteration cap of every Newton iteration (the continuation's, and by default each root
+#: query's and each mpmath polish's: ``maxiter`` of :func:`solve_roots`).
 MAX_ITER = 60
 #: mpmath polish: a root that moves by more than this relative amount is not trusted
 #: (it would have converged to another root) and is reported as not converged.
@@ -198,13 +199,13 @@ def mp_determinant(x, w, r):
     return combine(x, w, r, *fa, *fb)
 
 
-def _mp_polish(x: float, w: float, r: float, dps: int):
+def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER):
     """Newton in x at fixed w at ``dps`` digits. Returns (x, dw/dx, converged, residual)."""
     with mpmath.workdps(dps):
         xm, wm, rm = mpmath.mpf(x), mpmath.mpf(w), mpmath.mpf(r)
         tol = mpmath.mpf(10) ** (-dps + 3)
         ok = False
-        for _ in range(MAX_ITER):
+        for _ in range(maxiter):
             D, Dx, Dw = mp_determinant(xm, wm, rm)
             if Dx == 0:
                 break
@@ -245,12 +246,18 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
 
 
 def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str = "double",
-                dps: int = 30, strict: bool = True, progress: bool | None = False) -> Roots:
+                dps: int = 30, strict: bool = True, progress: bool | None = False,
+                maxiter: int = MAX_ITER) -> Roots:
     """Every L(0,n) root at the dimensionless frequencies ``w`` (>= 0).
 
-    ``progress``: draw a bar during the mpmath polish (True, or None for "on a terminal");
-    off by default, since a library call should not write to the terminal unasked.
+    ``maxiter``: iteration cap of each root's Newton iteration (and of its mpmath polish);
+    a root that does not meet ``rtol`` within it is flagged (``converged`` False) and,
+    with ``strict``, raises :class:`TracerError`. ``progress``: draw a bar during the
+    mpmath polish (True, or None for "on a terminal"); off by default, since a library
+    call should not write to the terminal unasked.
     """
+    if not isinstance(maxiter, (int, np.integer)) or isinstance(maxiter, bool) or maxiter < 1:
+        raise ValueError(f"maxiter={maxiter!r} must be an integer >= 1")
     rtol = require_positive("rtol", rtol)
     if not rtol < 1.0:
         raise ValueError(f"rtol={rtol!r} must be < 1")
@@ -268,7 +275,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     form = _form(r)
     qi, mode, x, slope, conv, res = K.solve_queries(ws, br.nodes_x, br.nodes_w, br.nodes_s,
                                                     br.node_start, r, form, tab, rtol,
-                                                    NEWTON_TOL, MAX_ITER)
+                                                    NEWTON_TOL, int(maxiter))
     query = order[qi]
     if form == K.FORM_NU0:
         query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,
@@ -278,7 +285,8 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
         with Progress(x.size, f"mpmath polish ({dps} digits)", enabled=progress) as prog:
             for i in range(x.size):
                 if x[i] > 0.0:  # a root at k = 0 is exact already (cutoff or omega = 0)
-                    x[i], slope[i], conv[i], res[i] = _mp_polish(x[i], wq[i], r, int(dps))
+                    x[i], slope[i], conv[i], res[i] = _mp_polish(x[i], wq[i], r, int(dps),
+                                                                 int(maxiter))
                 prog.advance()
     if strict and not conv.all():
         i = int(np.flatnonzero(~conv)[0])

@@ -180,12 +180,15 @@ def _save_plot(path, draw, title, *, size=(7, 3.4)):
 def _cmd_simulate(args) -> int:
     import dem
 
+    from . import knak2022
     from .checks import require_finite, require_positive
     from .study import model_stiffness
 
     rod = _rod(args)
     require_positive("--frequency", args.frequency)
     require_finite("--amplitude", args.amplitude)
+    if args.stiffness == "published":
+        knak2022.published_contact_modulus(args.spacing, name="--spacing")
     kn, _ = model_stiffness(rod, args.spacing, args.stiffness, length=args.length, modulus=False)
     scene = dem.study_row(rod, args.spacing, contact_stiffness=kn, length=args.length)
     dt = dem.resolve_dt(scene, args.dt)

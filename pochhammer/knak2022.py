@@ -56,14 +56,15 @@ FREQUENCIES = tuple(float(f) for f in range(50_000, 150_001, 10_000))
 CYCLES = 5
 
 
-def published_contact_modulus(spacing_over_radius: float) -> float:
+def published_contact_modulus(spacing_over_radius: float, *, name: str = "spacing_over_radius") -> float:
     """The paper's contact modulus E_c (Pa) for a listed spacing; refuses any other.
 
-    This is the one place where "published stiffness needs a listed spacing" is checked.
+    This is the one place where "published stiffness needs a listed spacing" is checked;
+    ``name`` is the parameter the caller's user typed (the CLI passes ``--spacing``).
     """
     try:
         return PUBLISHED_CONTACT_MODULUS[spacing_over_radius]
     except (KeyError, TypeError):
-        raise ValueError(f"spacing_over_radius={spacing_over_radius!r} has no published contact "
+        raise ValueError(f"{name}={spacing_over_radius!r} has no published contact "
                          f"parameter; Knak et al. (2022, Table 1) give {sorted(PUBLISHED_CONTACT_MODULUS)}"
                          " (use the calibrated stiffness for other spacings)") from None

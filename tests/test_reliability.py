@@ -6,14 +6,15 @@ import numpy as np
 import pytest
 
 import dem
+from pochhammer import knak2022
 import pochhammer as ph
-from pochhammer import reproduce as rp
+from pochhammer import study as rp
 
 ROD = ph.PAPER_ROD
 
 
 def _row(s=1.03):
-    return dem.study_row(ROD, s, contact_modulus=dem.PUBLISHED_CONTACT_MODULUS[s])
+    return dem.study_row(ROD, s, length=knak2022.LENGTH, contact_modulus=knak2022.PUBLISHED_CONTACT_MODULUS[s])
 
 
 def test_a_burst_above_the_chain_cutoff_does_not_propagate():
@@ -63,13 +64,15 @@ def test_dem_is_bit_identical_across_runs():
 
 
 def test_failed_study_leaves_nothing_in_the_output_folder(tmp_path, monkeypatch):
+    from pochhammer.study import report
+
     def broken(*a, **k):
         raise RuntimeError("plotting failed")
 
-    monkeypatch.setattr(rp, "_plots", broken)
+    monkeypatch.setattr(report, "write_plots", broken)
     cfg = rp.StudyConfig(spacings=(1.03,), frequencies=(80e3,), search=False, stiffness="calibrated")
     with pytest.raises(RuntimeError, match="plotting failed"):
-        rp.run_study(cfg, tmp_path / "out", executor=rp.SerialExecutor(), progress=False)
+        rp.run_study(cfg, tmp_path / "out", executor=rp.SerialExecutor())
     assert list((tmp_path / "out").iterdir()) == []
 
 
@@ -79,7 +82,7 @@ def test_failed_study_leaves_nothing_in_the_output_folder(tmp_path, monkeypatch)
     (lambda: ph.cutoff_frequencies(ROD, -3), ("count", "-3", ">= 1")),
     (lambda: dem.Damping(local=1.5), ("local", "1.5", "0 <= local < 1")),
     (lambda: dem.simulate(_row(), duration=-1.0), ("duration", "-1.0", "> 0")),
-    (lambda: dem.row_geometry(ROD, 2.5), ("spacing_over_radius", "2.5", "< 2")),
+    (lambda: dem.row_geometry(ROD, 2.5, length=1.0), ("spacing_over_radius", "2.5", "< 2")),
     (lambda: __import__("signals").tone_burst([0.0], 1e5, cycles=0), ("cycles", "0", ">= 1")),
     (lambda: rp.StudyConfig(stiffness="x"), ("stiffness", "'x'", "'published'")),
 ])

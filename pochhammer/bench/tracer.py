@@ -25,11 +25,12 @@ import tempfile
 import numpy as np
 from scipy.optimize import brentq
 
-from ._benchutil import finish_loglog, median_warm, write_outputs
-from ._determinant import scaled_value
-from .progress import Progress
-from ._rod import PAPER_ROD, speed_ratio_squared
-from ._tracer import _mp_polish, solve_roots
+from .. import knak2022
+from .._determinant import scaled_value
+from .._rod import speed_ratio_squared
+from .._tracer import _mp_polish, solve_roots
+from ..progress import Progress
+from ._common import check_output_paths, finish_loglog, loglog_axes, median_warm, write_outputs
 
 __all__ = ["run_tracer_benchmark", "plain_scipy_roots", "REFERENCE_DPS", "TOLERANCES"]
 

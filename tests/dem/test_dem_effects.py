@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 import dem
+from dem import _layout as L
+from pochhammer import knak2022
 from pochhammer import PAPER_ROD
 
 K_N, M, R = 1.0e6, 1.0e-2, 0.01
@@ -18,7 +20,7 @@ def pair(effects, sensors, excitations=(), gap=0.0):
 
 
 def test_inactive_effects_give_the_minimal_scene_signal_to_round_off():
-    scene = dem.study_row(PAPER_ROD, 1.03, contact_modulus=dem.PUBLISHED_CONTACT_MODULUS[1.03])
+    scene = dem.study_row(PAPER_ROD, 1.03, length=knak2022.LENGTH, contact_modulus=knak2022.PUBLISHED_CONTACT_MODULUS[1.03])
     dt = 0.5 * dem.critical_timestep(scene)
     exc = (dem.tone_burst_force(0, 100e3, dt),)
     base = dem.simulate(scene.with_(excitations=exc), duration=4e-4, dt=dt)
@@ -68,23 +70,42 @@ def test_strength_limit_breaks_at_T_R2_and_then_carries_nothing():
     assert np.all(force_on_1[i + 2:] == 0.0)  # broken and apart: no force
 
 
-def test_friction_caps_the_shear_force_at_mu_fn():
-    mu, fn = 0.4, 100.0
-    scene = pair((dem.OverlapRemoval(), dem.ShearSpring(0.5), dem.StrengthLimits(1e-3, 1e-3),
-                  dem.Friction(mu)),
-                 (dem.Sensor(1, "contact_force", "lateral"), dem.Sensor(1, "contact_force")))
-    dt = 0.05 * dem.critical_timestep(scene)
-    n = 1500
-    t = np.array([0.0, 200 * dt, n * dt])
-    squeeze = (dem.ForceHistory(0, t, [0.0, fn, fn]), dem.ForceHistory(1, t, [0.0, -fn, -fn]))
-    push = dem.ForceHistory(1, [0.0, 400 * dt, n * dt], [0.0, 0.0, 1.5 * mu * fn], "lateral")
-    res = dem.simulate(scene.with_(excitations=squeeze + (push,)), duration=n * dt, dt=dt)
-    lat, ax = res.signal(0), res.signal(1)
-    touching = ax > 0.5 * fn  # compression pushes particle 1 along +x
-    # Coulomb: the contact's lateral force never exceeds mu times its axial force (free
-    # rotation lets the pair roll, so the cap itself is not reached in this setup)
-    assert touching.sum() > 100
-    assert np.all(np.abs(lat[touching]) <= mu * np.abs(ax[touching]) * 1.02)
+def test_friction_reaches_and_holds_the_coulomb_cap_mu_fn_in_free_dynamics():
+    """A particle squeezed between two held ones (built overlap, no overlap removal, so
+    F_n = K_n gap) and pushed sideways by a force ramped to 2.5 mu F_n (its two contacts
+    can hold 2 mu F_n): the symmetric pair of contacts
+    stops it rolling, the bonds break, and it slides. The shear force on each contact,
+    read from the held particle's reaction along the actual contact normal, rises
+    elastically, reaches mu F_n and stays there (Coulomb, Eqs. 10-11)."""
+    mu, gap = 0.4, 1e-4
+    fn = K_N * gap
+    p = dem.Particles(np.array([0.0, 2 * R - gap, 2 * (2 * R - gap)]), np.full(3, R), np.full(3, M))
+    sensors = (dem.Sensor(2, "contact_force"), dem.Sensor(2, "contact_force", "lateral"),
+               dem.Sensor(1, "displacement"), dem.Sensor(1, "displacement", "lateral"))
+    scene = dem.Scene(p, dem.NearestNeighbours(2.5 * R), dem.NormalSpring(stiffness=K_N),
+                      effects=(dem.ShearSpring(0.5), dem.StrengthLimits(1e-3, 1e12),
+                               dem.Friction(mu), dem.Held((0, 2))), sensors=sensors)
+    dt = 0.02 * dem.critical_timestep(scene)
+    n = 3000
+    push = dem.ForceHistory(1, [0.0, n * dt], [0.0, 2.5 * mu * fn], "lateral")
+    res = dem.simulate(scene.with_(excitations=(push,)), duration=n * dt, dt=dt)
+    fx, fy, ux1, uy1 = (res.signal(k) for k in range(4))
+    d0 = 2 * R - gap
+    dx, dy = d0 - ux1, -uy1  # from particle 1 to particle 2 (held at its built place)
+    nrm = np.hypot(dx, dy)
+    # force on particle 2 (the contact's j) along the normal n (compression pushes j
+    # along +n) and along the tangent t = (-n_y, n_x)
+    f_n = (fx * dx + fy * dy) / nrm
+    f_s = (-fx * dy + fy * dx) / nrm
+    assert np.all(f_n > 0.5 * fn)  # stays in compression while it slides
+    ratio = np.abs(f_s) / f_n
+    assert np.all(ratio <= mu * (1 + 1e-9))  # never above the cap
+    sliding = ratio > mu * (1 - 1e-9)
+    assert sliding.sum() > 300  # the cap is reached, and held while the particle slides
+    first = int(np.argmax(sliding))
+    assert np.all(sliding[first:])
+    assert ratio[first // 2] < 0.9 * mu  # below the cap before slip (elastic shear)
+    assert abs(uy1[-1]) > 5 * abs(uy1[first])  # and it does slide, far past its elastic shear
 
 
 def test_mass_proportional_damping_decays_as_exp_minus_alpha_t_over_2():
@@ -112,8 +133,8 @@ def test_gravity_free_fall_is_exact_for_verlet():
 
 def test_tensile_test_meets_the_long_wave_modulus():
     for s in (0.95, 1.15):
-        ec = dem.PUBLISHED_CONTACT_MODULUS[s]
-        scene = dem.study_row(PAPER_ROD, s, contact_modulus=ec)
+        ec = knak2022.PUBLISHED_CONTACT_MODULUS[s]
+        scene = dem.study_row(PAPER_ROD, s, length=knak2022.LENGTH, contact_modulus=ec)
         tt = dem.tensile_test(scene)
         oracle = dem.long_wave_modulus(ec * PAPER_ROD.radius, s * PAPER_ROD.radius, PAPER_ROD.radius)
         assert tt.youngs_modulus == pytest.approx(oracle, rel=1e-4)
@@ -122,21 +143,16 @@ def test_tensile_test_meets_the_long_wave_modulus():
 
 
 def test_calibrate_meets_the_target_modulus():
-    cal = dem.calibrate(PAPER_ROD, 1.05)
+    cal = dem.calibrate(PAPER_ROD, 1.05, length=knak2022.LENGTH)
     assert cal.youngs_modulus_dem == pytest.approx(PAPER_ROD.youngs_modulus, rel=1e-3)
     assert cal.contact_modulus == pytest.approx(cal.contact_stiffness / PAPER_ROD.radius)
     assert cal.particle_count == 187
 
 
-def test_properties_table_for_both_stiffness_sources():
-    rows = dem.properties_table(PAPER_ROD, spacings=(0.95, 1.15))
-    assert [(r["spacing_over_radius"], r["stiffness_source"]) for r in rows] == [
-        (0.95, "calibrated"), (0.95, "published"), (1.15, "calibrated"), (1.15, "published")]
-    for r in rows:
-        assert r["youngs_modulus_dem"] == pytest.approx(r["youngs_modulus_long_wave"], rel=1e-4)
-        assert r["contact_stiffness"] == pytest.approx(r["contact_modulus"] * PAPER_ROD.radius)
-        if r["stiffness_source"] == "calibrated":
-            assert r["youngs_modulus_dem"] == pytest.approx(PAPER_ROD.youngs_modulus, rel=1e-3)
+def _params(*, cohesion, tensile, mu):
+    p = np.zeros(L.N_PARAMS)
+    p[L.P_COHESION], p[L.P_TENSILE], p[L.P_FRICTION] = cohesion, tensile, mu
+    return p
 
 
 def _contact_law_step(state, du_lat, flags, params, kn=K_N, ks=0.5 * K_N, squeeze=1e-4):
@@ -147,18 +163,19 @@ def _contact_law_step(state, du_lat, flags, params, kn=K_N, ks=0.5 * K_N, squeez
     ux = np.array([0.0, -squeeze])
     state["uy"][1] += du_lat
     z = np.zeros(2)
-    out = [np.zeros(2) for _ in range(5)]
-    _planar_forces(np.array([2 * R]), np.zeros(1), ux, state["uy"], z, z,
-                   np.array([0.0, du_lat]), z, np.full(2, R), np.array([0]), np.array([1]),
-                   np.array([kn]), np.array([ks]), state["fs"], state["bonded"], flags, params,
-                   *out)
+    out = tuple(np.zeros(2) for _ in range(5))
+    contacts = (np.array([0]), np.array([1]), np.array([2 * R]), np.zeros(1), np.array([kn]))
+    p = params.copy()
+    p[L.P_SHEAR_RATIO] = ks / kn
+    _planar_forces(contacts, np.full(2, R), flags, p, (ux, state["uy"], z),
+                   (z, np.array([0.0, du_lat]), z), (state["fs"], state["bonded"]), out)
     return out  # fx, fy, tq, cx, cy
 
 
 def test_coulomb_friction_law_caps_shear_at_mu_fn_during_imposed_slip():
     mu = 0.3
     flags = np.array([True, True, True])
-    params = np.array([1e-3, 1e12, mu])  # cohesion tiny: the bond breaks on the first shear
+    params = _params(cohesion=1e-3, tensile=1e12, mu=mu)  # tiny cohesion: breaks on the first shear
     state = dict(uy=np.zeros(2), fs=np.zeros(1), bonded=np.ones(1, dtype=bool))
     ratio = []
     for _ in range(200):  # ks * 1e-6 m = 0.5 N of shear per step: the cap is hit near step 60
@@ -177,7 +194,7 @@ def test_coulomb_friction_law_caps_shear_at_mu_fn_during_imposed_slip():
 def test_bonded_contact_breaks_when_shear_exceeds_c_r2():
     C = 1e6  # C R^2 = 100 N; ks * du = 0.5 N of shear per step
     flags = np.array([True, True, False])
-    params = np.array([C, 1e12, 0.0])
+    params = _params(cohesion=C, tensile=1e12, mu=0.0)
     state = dict(uy=np.zeros(2), fs=np.zeros(1), bonded=np.ones(1, dtype=bool))
     steps = 0
     while state["bonded"][0] and steps < 1000:

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import dem
+from pochhammer import knak2022
 from signals import tone_burst
 
 K_N, MASS, D = 1.0e6, 1.0e-2, 0.01
@@ -130,7 +131,7 @@ def test_study_scene_conserves_energy_over_the_studys_1p5_ms():
     from pochhammer import PAPER_ROD
 
     s = 1.03
-    scene = dem.study_row(PAPER_ROD, s, contact_modulus=dem.PUBLISHED_CONTACT_MODULUS[s])
+    scene = dem.study_row(PAPER_ROD, s, length=knak2022.LENGTH, contact_modulus=knak2022.PUBLISHED_CONTACT_MODULUS[s])
     n = scene.particles.count
     m, kn, dt = scene.particles.masses[0], scene.stiffness[0], 5e-8
     sens = tuple(dem.Sensor(i, q) for q in ("displacement", "velocity") for i in range(n))

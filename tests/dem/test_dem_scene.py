@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import dem
+from pochhammer import knak2022
 from pochhammer import PAPER_ROD
 
 
@@ -60,15 +61,15 @@ def test_dt_at_or_above_the_limit_is_refused():
         dem.simulate(scene, duration=1.0, record_every=0)
 
 
-@pytest.mark.parametrize("s,count", [(0.95, 207), (1.03, 191), (1.05, 187), (1.15, 171)])
+@pytest.mark.parametrize("s,count", sorted(knak2022.PARTICLE_COUNTS.items()))  # Table 1
 def test_study_row_counts_and_mass(s, count):
-    g = dem.row_geometry(PAPER_ROD, s)
+    g = dem.row_geometry(PAPER_ROD, s, length=knak2022.LENGTH)
     assert g.particle_count == count
     rod_mass = PAPER_ROD.density * math.pi * PAPER_ROD.radius ** 2 * 1.0
     assert g.particle_count * g.particle_mass == pytest.approx(rod_mass, rel=1e-14)
-    scene = dem.study_row(PAPER_ROD, s, contact_modulus=dem.PUBLISHED_CONTACT_MODULUS[s])
+    scene = dem.study_row(PAPER_ROD, s, length=knak2022.LENGTH, contact_modulus=knak2022.PUBLISHED_CONTACT_MODULUS[s])
     assert scene.pairs.shape == (count - 1, 2)
-    np.testing.assert_allclose(scene.stiffness, dem.PUBLISHED_CONTACT_MODULUS[s] * PAPER_ROD.radius)
+    np.testing.assert_allclose(scene.stiffness, knak2022.PUBLISHED_CONTACT_MODULUS[s] * PAPER_ROD.radius)
     assert scene.kernel_name == "axial-linear" and "axial-linear" in scene.describe()
     # overlap removal: the built chain carries no force
     assert np.all(scene.initial_overlap > 0)

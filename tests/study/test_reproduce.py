@@ -7,27 +7,53 @@ import numpy as np
 import pytest
 
 import pochhammer as ph
-from pochhammer import reproduce as rp
+from pochhammer import knak2022
+from pochhammer import study as st
 
-SHORT = rp.StudyConfig(spacings=(1.03, 1.15), frequencies=(60e3, 120e3), search=False)
+SHORT = st.StudyConfig(spacings=(1.03, 1.15), frequencies=(60e3, 120e3), search=False)
 
 
 @pytest.mark.parametrize("kw,name", [
     (dict(stiffness="guessed"), "stiffness"),
     (dict(spacings=()), "spacings"),
     (dict(spacings=(2.5,)), "spacings"),
+    (dict(spacings=(1.03, 1.03)), "spacings"),
     (dict(spacings=(1.1,)), "published"),
     (dict(frequencies=(0.0,)), "frequencies"),
+    (dict(dt=-1e-8), "dt"),
+    (dict(duration=0.0), "duration"),
+    (dict(cycles=0), "cycles"),
+    (dict(cycles=2.5), "cycles"),
+    (dict(cycles=True), "cycles"),
+    (dict(theory_dt=1.3e-7), "whole multiple"),
+    (dict(theory_dt=2e-6), "too coarse"),
+    (dict(speed_range_fraction=(0.5, 1.6)), "speed_range_fraction"),
+    (dict(search_bracket=(1.2, 0.8)), "search_bracket"),
+    (dict(search_points=2), "search_points"),
+    (dict(golden_steps=-1), "golden_steps"),
+    (dict(sensitivity=(-1.5,)), "sensitivity"),
+    (dict(search="yes"), "search"),
+    (dict(rod="steel"), "rod"),
+    (dict(length=-1.0), "length"),
 ])
 def test_bad_configuration_is_refused(kw, name):
     with pytest.raises(ValueError, match=name):
-        rp.StudyConfig(**kw)
+        st.StudyConfig(**kw)
+
+
+def test_defaults_are_the_papers_numbers():
+    cfg = st.StudyConfig()
+    assert cfg.rod == knak2022.ROD == ph.PAPER_ROD
+    assert (cfg.length, cfg.spacings, cfg.frequencies, cfg.dt, cfg.duration, cfg.cycles) == (
+        knak2022.LENGTH, knak2022.SPACINGS, knak2022.FREQUENCIES, knak2022.DT, knak2022.DURATION,
+        knak2022.CYCLES)
+    assert cfg.decimation == 4
 
 
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("study")
-    result = rp.run_study(SHORT, out, executor=rp.SerialExecutor(), progress=False)
+    result = st.run_study(SHORT, out, executor=st.SerialExecutor())
     return result, out
 
 
@@ -37,6 +63,7 @@ def test_outputs_exist_and_hold_what_the_issue_names(short_run):
         assert (out / name).stat().st_size > 0
     assert not list(out.glob(".partial-*"))  # nothing half-written left behind
     data = json.loads((out / "study.json").read_text())
+    assert data == json.loads(json.dumps(result.to_dict()))  # the file is the typed result
     keys = {"spacing_over_radius", "particle_count", "particle_density", "contact_stiffness",
             "contact_modulus", "youngs_modulus_dem", "stiffness_source", "frequencies_hz",
             "velocities_m_s", "rss"}
@@ -45,62 +72,78 @@ def test_outputs_exist_and_hold_what_the_issue_names(short_run):
     assert {"theory_group_velocity_m_s", "theory_peak_to_peak_m_s", "optimum"} <= set(data)
 
 
+def test_results_are_frozen_values(short_run):
+    result, _ = short_run
+    m = result.models[0]
+    assert isinstance(m, st.ModelResult) and isinstance(m.velocities, st.ModelVelocities)
+    with pytest.raises(AttributeError):
+        m.rss = 0.0
+
+
 def test_rss_is_the_sum_of_squares_against_the_tracer(short_run):
     result, _ = short_run
     cg = ph.group_velocity(ph.PAPER_ROD, SHORT.frequencies)
-    for m in result["models"]:
-        v = np.asarray(m["velocities_m_s"])
+    for m in result.models:
+        v = np.asarray(m.velocities.velocities_m_s)
         assert np.all(np.isfinite(v))
-        assert m["rss"] == pytest.approx(float(((v - cg) ** 2).sum()), rel=1e-12)
+        assert m.rss == pytest.approx(float(((v - cg) ** 2).sum()), rel=1e-12)
         # a calibrated row's velocities lie within a few percent of the rod's
-        if m["stiffness_source"] == "calibrated":
+        if m.stiffness_source == "calibrated":
             assert np.all(np.abs(v / cg - 1) < 0.08)
-        assert all(-1 <= p <= 1 for p in m["pcc"])
+        assert all(-1 <= p <= 1 for p in m.pcc)
 
 
 def test_calibrated_models_meet_the_rod_modulus(short_run):
     result, _ = short_run
-    for m in result["models"]:
-        if m["stiffness_source"] == "calibrated":
-            assert m["youngs_modulus_dem"] == pytest.approx(ph.PAPER_ROD.youngs_modulus, rel=1e-3)
+    for m in result.models:
+        if m.stiffness_source == "calibrated":
+            assert m.youngs_modulus_dem == pytest.approx(ph.PAPER_ROD.youngs_modulus, rel=1e-3)
 
 
 def test_process_pool_and_serial_runs_are_bit_identical(short_run):
     result, _ = short_run
-    cfg = rp.StudyConfig(spacings=(1.03,), frequencies=(60e3, 120e3), search=False,
+    cfg = st.StudyConfig(spacings=(1.03,), frequencies=(60e3, 120e3), search=False,
                          stiffness="calibrated")
-    pooled = rp.run_study(cfg, None, progress=False)
-    serial = rp.run_study(cfg, None, executor=rp.SerialExecutor(), progress=False)
-    assert pooled["models"][0]["velocities_m_s"] == serial["models"][0]["velocities_m_s"]
-    assert pooled["models"][0]["rss"] == serial["models"][0]["rss"]
-    same = [m for m in result["models"] if m["spacing_over_radius"] == 1.03
-            and m["stiffness_source"] == "calibrated"][0]
-    assert same["velocities_m_s"] == serial["models"][0]["velocities_m_s"]
+    pooled = st.run_study(cfg, None)
+    serial = st.run_study(cfg, None, executor=st.SerialExecutor())
+    a, b = pooled.models[0], serial.models[0]
+    assert a.velocities.velocities_m_s == b.velocities.velocities_m_s
+    assert a.rss == b.rss
+    assert result.model(1.03, "calibrated").velocities.velocities_m_s == b.velocities.velocities_m_s
 
 
 @pytest.mark.slow
-def test_spacing_search_beats_every_grid_point(monkeypatch):
-    monkeypatch.setattr(rp, "SEARCH_POINTS", 6)
-    monkeypatch.setattr(rp, "SENSITIVITY", (-0.02, 0.02))
-    cfg = rp.StudyConfig(spacings=(1.03,), frequencies=(60e3, 100e3, 140e3), stiffness="calibrated")
-    result = rp.run_study(cfg, None, executor=rp.SerialExecutor(), progress=False)
-    grid = [r["rss"] for r in result["spacing_search"] if math.isfinite(r["rss"])]
-    opt = result["optimum"]
-    assert opt["rss"] <= min(grid)
-    assert rp.SEARCH_BRACKET[0] <= opt["spacing_over_radius"] <= rp.SEARCH_BRACKET[1]
-    assert len(result["sensitivity"]) == 2
+def test_spacing_search_beats_every_grid_point():
+    cfg = st.StudyConfig(spacings=(1.03,), frequencies=(60e3, 100e3, 140e3), stiffness="calibrated",
+                         search_points=6, sensitivity=(-0.02, 0.02))
+    result = st.run_study(cfg, None, executor=st.SerialExecutor())
+    grid = [p.rss for p in result.spacing_search if math.isfinite(p.rss)]
+    assert len(result.spacing_search) == 6
+    opt = result.optimum
+    assert opt.rss <= min(grid)
+    assert cfg.search_bracket[0] <= opt.spacing_over_radius <= cfg.search_bracket[1]
+    assert len(result.sensitivity) == 2
+
+
+def test_a_search_grid_with_nothing_measurable_is_a_clear_error():
+    """Too short a record for any echo: every velocity is flagged, every RSS NaN, and the
+    search says so instead of failing inside min()."""
+    cfg = st.StudyConfig(spacings=(1.03,), frequencies=(100e3,), stiffness="calibrated",
+                         duration=4e-4, search_points=3, golden_steps=0, sensitivity=())
+    with pytest.raises(st.StudyError, match="no spacing of the search grid .* measurable RSS"):
+        st.run_study(cfg, None, executor=st.SerialExecutor())
 
 
 def test_dask_cluster_runs_the_models_when_installed():
     distributed = pytest.importorskip("distributed")
-    cfg = rp.StudyConfig(spacings=(1.03,), frequencies=(60e3, 120e3), search=False,
+    cfg = st.StudyConfig(spacings=(1.03,), frequencies=(60e3, 120e3), search=False,
                          stiffness="calibrated")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cl:
-        ex = rp.make_executor(cl.scheduler_address)
+        ex = st.make_executor(cl.scheduler_address)
         try:
-            res = rp.run_study(cfg, None, executor=ex, progress=False)
+            res = st.run_study(cfg, None, executor=ex)
         finally:
             ex.shutdown()
-    serial = rp.run_study(cfg, None, executor=rp.SerialExecutor(), progress=False)
-    assert res["models"][0]["velocities_m_s"] == serial["models"][0]["velocities_m_s"]
+    serial = st.run_study(cfg, None, executor=st.SerialExecutor())
+    assert res.models[0].velocities.velocities_m_s == serial.models[0].velocities.velocities_m_s

@@ -1,0 +1,27 @@
+"""The study's rows: stiffness sources and the properties table (the paper's Table 1)."""
+
+import pytest
+
+from pochhammer import PAPER_ROD, knak2022
+from pochhammer import study as st
+
+
+def test_properties_table_for_both_stiffness_sources():
+    rows = st.properties_table(PAPER_ROD, (0.95, 1.15), length=knak2022.LENGTH)
+    assert [(r.spacing_over_radius, r.stiffness_source) for r in rows] == [
+        (0.95, "calibrated"), (0.95, "published"), (1.15, "calibrated"), (1.15, "published")]
+    for r in rows:
+        assert r.youngs_modulus_dem == pytest.approx(r.youngs_modulus_long_wave, rel=1e-4)
+        assert r.contact_stiffness == pytest.approx(r.contact_modulus * PAPER_ROD.radius)
+        assert r.particle_count == knak2022.PARTICLE_COUNTS[r.spacing_over_radius]
+        if r.stiffness_source == "calibrated":
+            assert r.youngs_modulus_dem == pytest.approx(PAPER_ROD.youngs_modulus, rel=1e-3)
+
+
+def test_published_stiffness_needs_a_listed_spacing():
+    with pytest.raises(ValueError, match="spacing_over_radius=1.1 has no published contact"):
+        st.model_stiffness(PAPER_ROD, 1.1, "published", length=1.0)
+    with pytest.raises(ValueError, match="source='guessed'"):
+        st.model_stiffness(PAPER_ROD, 1.03, "guessed", length=1.0)
+    kn, e = st.model_stiffness(PAPER_ROD, 1.03, "published", length=1.0, modulus=False)
+    assert kn == knak2022.PUBLISHED_CONTACT_MODULUS[1.03] * PAPER_ROD.radius and e is None
