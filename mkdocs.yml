@@ -2,6 +2,13 @@ site_name: pochhammer
 site_description: Guided longitudinal waves in elastic rods — Pochhammer–Chree tracer, DEM chain, signals
 docs_dir: docs
 strict: true
+theme:
+  name: mkdocs
+  highlightjs: false  # the theme would load highlight.js from a CDN; Pygments does it offline
+hooks:
+  - docs/hooks/katex.py
+exclude_docs: |
+  hooks/
 nav:
   - Home: index.md
   - Getting started: getting-started.md
@@ -14,6 +21,10 @@ nav:
   - API reference: api.md
 markdown_extensions:
   - tables
+  - pymdownx.arithmatex:
+      generic: true
+  - pymdownx.highlight:
+      use_pygments: true
   - toc:
       permalink: true
   - pymdownx.snippets:
@@ -31,3 +42,11 @@ plugins:
             show_root_heading: true
             members_order: source
             merge_init_into_class: true
+extra_css:
+  - vendor/katex/katex.min.css
+  - css/pygments.css
+  - css/extra.css
+extra_javascript:
+  - vendor/katex/katex.min.js
+  - vendor/katex/contrib/auto-render.min.js
+  - js/katex-init.js

@@ -14,9 +14,16 @@ and the command line live in the subpackages :mod:`pochhammer.study` and
 """
 
 from importlib import import_module
+from typing import TYPE_CHECKING
 
 from ._rod import Rod
 from .knak2022 import ROD as PAPER_ROD
+
+if TYPE_CHECKING:  # what the lazy names below resolve to (for type checkers and the API docs)
+    from ._api import cutoff_frequencies, dispersion, group_velocity, modes_at, phase_velocity
+    from ._determinant import determinant
+    from ._results import Branch, DispersionCurves, ModeSet
+    from ._tracer import RTOL, TracerError
 
 __all__ = [
     "Rod", "PAPER_ROD", "determinant", "modes_at", "dispersion", "phase_velocity",

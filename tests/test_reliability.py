@@ -18,7 +18,7 @@ def _row(s=1.03):
 
 
 def test_a_burst_above_the_chain_cutoff_does_not_propagate():
-    """Above omega_max = 2 sqrt(K_n/m) the chain carries no wave (SPEC 3): what reaches the
+    """Above omega_max = 2 sqrt(K_n/m) the chain carries no wave: what reaches the
     far end is only the burst's own spectral leakage below the cutoff, carried through the
     pass band, and no more than that leakage relative to a burst inside the band."""
     import signals as sg

@@ -6,6 +6,11 @@ and ``signals`` together, and write a file only when given its path.
 """
 
 from importlib import import_module
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # loaded on first use (they import Numba kernels and SciPy's optimizers)
+    from .dem import run_dem_benchmark
+    from .tracer import run_tracer_benchmark
 
 __all__ = ["run_tracer_benchmark", "run_dem_benchmark"]
 

@@ -57,7 +57,7 @@ def count_w_below(r, x, w, points=SCAN_POINTS):
 
 
 def eq1_complex(x, w, r, dps=None):
-    """Eq. (1) of SPEC section 2, times a^4, in complex mpmath exactly as printed.
+    """Eq. (1) of Knak et al. (2022), times a^4, in complex mpmath exactly as printed.
 
     Works at the caller's precision (so mpmath.diff can raise it); with ``dps`` given,
     at that many digits.
