@@ -11,7 +11,7 @@ from scipy import linalg
 
 from pochhammer.checks import require_positive
 
-from . import _kernels as K
+from ._modal_kernel import modal_propagate
 from ._scene import Scene
 from ._simulation import _run
 from ._stability import stiffness_matrix
@@ -97,7 +97,7 @@ def modal_signals(scene: Scene, particle: int, sensor_particle: int, forces, dt:
     w, modes = _modal_basis(scene)
     u = np.empty(f.size)
     v = np.empty(f.size)
-    K.modal_propagate(w, modes[particle], modes[sensor_particle], f, dt, u, v)
+    modal_propagate(w, modes[particle], modes[sensor_particle], f, dt, u, v)
     return u, v
 
 

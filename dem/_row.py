@@ -16,7 +16,7 @@ import numpy as np
 
 from pochhammer import Rod
 from pochhammer.checks import require_positive
-from signals import tone_burst
+from signals import DEFAULT_CYCLES, tone_burst
 
 from ._effects import OverlapRemoval
 from ._linear import impulse_responses, linear_response
@@ -79,8 +79,9 @@ def study_row(rod: Rod, spacing_over_radius: float, *, length: float,
                  effects=(OverlapRemoval(),), excitations=tuple(excitations), sensors=tuple(sensors))
 
 
-def tone_burst_force(particle: int, frequency: float, dt: float, *, cycles: int = 5,
-                     amplitude: float = 1.0, direction: str = "axial") -> ForceHistory:
+def tone_burst_force(particle: int, frequency: float, dt: float, *,
+                     cycles: int = DEFAULT_CYCLES, amplitude: float = 1.0,
+                     direction: str = "axial") -> ForceHistory:
     """A Hann-windowed sine force (N) on ``particle`` (:func:`signals.tone_burst`), sampled
     exactly at the integration steps t_n = n dt (so no interpolation error enters)."""
     f = require_positive("frequency", frequency)
@@ -89,7 +90,8 @@ def tone_burst_force(particle: int, frequency: float, dt: float, *, cycles: int 
     return ForceHistory(particle, t, tone_burst(t, f, cycles=cycles, amplitude=amplitude), direction)
 
 
-def burst_forces(frequencies, dt: float, steps: int, *, cycles: int = 5) -> np.ndarray:
+def burst_forces(frequencies, dt: float, steps: int, *,
+                 cycles: int = DEFAULT_CYCLES) -> np.ndarray:
     """Tone-burst force samples (N, unit amplitude) at t_n = n dt, n = 0..steps, one column
     per frequency; each burst is evaluated only on its support (zero after)."""
     dt = require_positive("dt", dt)
@@ -100,7 +102,8 @@ def burst_forces(frequencies, dt: float, steps: int, *, cycles: int = 5) -> np.n
     return forces
 
 
-def burst_response(scene: Scene, frequencies, *, dt: float, duration: float, cycles: int = 5):
+def burst_response(scene: Scene, frequencies, *, dt: float, duration: float,
+                   cycles: int = DEFAULT_CYCLES):
     """Sensor signals of a linear scene for a tone burst on particle 0 at each frequency:
     (n_frequencies, steps + 1, n_sensors), by one impulse response and FFT convolution
     (exact for the integrator). A burst is zero at t = 0, so no step-0 response is needed."""

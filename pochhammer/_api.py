@@ -66,6 +66,12 @@ def modes_at(rod: Rod, frequency: float, *, rtol: float = RTOL, precision: str =
         Roots ordered by wavenumber. Between the zero-group-velocity point of a
         backward-wave branch and its cutoff, both roots of that branch are included.
 
+    References
+    ----------
+    L. Pochhammer, J. reine angew. Math. 81 (1876) 324-336; C. Chree, Trans. Camb. Phil.
+    Soc. 14 (1889) 250-369 (the frequency equation). The tracer is checked against the
+    table of D. Bancroft, Phys. Rev. 59 (1941) 588-593.
+
     Examples
     --------
     >>> from pochhammer import PAPER_ROD, modes_at

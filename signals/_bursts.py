@@ -8,7 +8,8 @@ from pochhammer.checks import require_positive
 
 __all__ = ["tone_burst", "tone_burst_spectrum", "burst_duration", "DEFAULT_CYCLES"]
 
-#: Cycles of the study's excitation.
+#: Default number of cycles of a tone burst: 5, a common choice in guided-wave testing
+#: (and the excitation of Knak et al. 2022).
 DEFAULT_CYCLES = 5
 
 
