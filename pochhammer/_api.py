@@ -83,7 +83,7 @@ def modes_at(rod: Rod, frequency: float, *, rtol: float = RTOL, precision: str =
     _, roots = _roots(_check_rod(rod), [f], rtol, precision, dps, strict, maxiter=maxiter)
     k, vp, vg = _si(rod, roots)
     return ModeSet(f, k, vp, vg, roots.mode, tuple(f"L(0,{n})" for n in roots.mode),
-                   roots.converged, roots.residual)
+                   roots.converged, roots.residual, tuple(roots.reason))
 
 
 def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "double",
@@ -118,7 +118,8 @@ def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "d
         sel = sel[np.lexsort((fq[sel], k[sel]))]
         cut = roots.cutoffs[n - 1] * rod.c_s / (2 * math.pi * rod.radius) if n - 1 < roots.cutoffs.size else math.nan
         branches.append(Branch(int(n), float(cut), fq[sel], k[sel], vp[sel], vg[sel],
-                               roots.converged[sel], roots.residual[sel]))
+                               roots.converged[sel], roots.residual[sel],
+                               tuple(roots.reason[sel])))
     return DispersionCurves(rod, f, tuple(branches))
 
 

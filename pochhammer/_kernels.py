@@ -70,7 +70,8 @@ def trace(r, form, w_start, slope_start, w_drop, h_init, h_max, h_min, pred_tol,
     corrector moved less than ``pred_tol`` from the (quadratic) predictor and less than
     ``gap_frac`` of the distance to the neighbouring branches, and the branches stayed
     strictly ordered. Otherwise the step is cut. A branch leaves the active set once it
-    is above ``w_drop`` and rising (branches above it are then above it too).
+    and the branch below it are above ``w_drop`` and rising (branches above it are then
+    above it too); the lowest such branch stays as a guard for the one below.
 
     Returns (status, count, xs, W, S, end): samples ``xs[:count]``; for branch b the
     values ``W[:end[b], b]`` and slopes ``S[:end[b], b]`` (dw/dx).
@@ -136,9 +137,17 @@ def trace(r, form, w_start, slope_start, w_drop, h_init, h_max, h_min, pred_tol,
             W[j, b] = wnew[b]
             S[j, b] = snew[b]
         x = xn
-        while nact > 0 and W[j, nact - 1] > w_drop and S[j, nact - 1] > 0.0:
+        # Drop rising branches above w_drop from the top, but keep the lowest of them
+        # traced as a guard while the branch below it is still in the window: the gap test
+        # of that branch needs its upper neighbour, or at a near-crossing just above
+        # w_max it could step onto the neighbour's continuation unseen.
+        while nact > 1 and (W[j, nact - 1] > w_drop and S[j, nact - 1] > 0.0
+                            and W[j, nact - 2] > w_drop and S[j, nact - 2] > 0.0):
             end[nact - 1] = j + 1
             nact -= 1
+        if nact == 1 and W[j, 0] > w_drop and S[j, 0] > 0.0:
+            end[0] = j + 1
+            nact = 0
         grow = 2.0 if err < 1e-3 else min(2.0, 0.9 * err ** (-1.0 / 3.0))
         h = min(h_max, h * grow)
     for b in range(nact):

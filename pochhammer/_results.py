@@ -41,6 +41,9 @@ class ModeSet:
         ``"L(0,n)"`` for each root; ``mode`` holds n.
     converged, residual : ndarray
         Per root: converged flag, and backward error |D| / (|k D_k| + |omega D_omega|).
+    reason : tuple of str
+        Per root: why it is not converged ("" where it is). Only ``strict=False`` returns
+        such roots.
     """
 
     frequency: float
@@ -51,6 +54,7 @@ class ModeSet:
     label: tuple
     converged: np.ndarray
     residual: np.ndarray
+    reason: tuple = ()
 
     def __len__(self) -> int:
         return int(self.wavenumber.size)
@@ -61,7 +65,8 @@ class Branch:
     """One traced branch L(0,n), its roots ordered by wavenumber (SI units).
 
     Ordered by k, the points follow the curve through a zero-group-velocity point,
-    where frequency turns back.
+    where frequency turns back. ``converged``, ``residual`` and ``reason`` per root as in
+    :class:`ModeSet`.
     """
 
     mode: int
@@ -72,6 +77,7 @@ class Branch:
     group_velocity: np.ndarray
     converged: np.ndarray
     residual: np.ndarray
+    reason: tuple = ()
 
     @property
     def label(self) -> str:

@@ -21,7 +21,8 @@ from ._rod import poisson_ratio_of
 from .checks import as_float_array, require_positive
 
 __all__ = ["TracerError", "RTOL", "NEWTON_TOL", "PREDICTOR_TOL", "GAP_FRACTION",
-           "MAX_STEP", "MIN_STEP", "INCLUDE_FACTOR", "MPMATH_MAX_SHIFT", "NU_ZERO_TOL", "Roots",
+           "MAX_STEP", "MIN_STEP", "INCLUDE_FACTOR", "MPMATH_MAX_SHIFT", "NU_ZERO_TOL",
+           "BACKWARD_TOL", "Roots",
            "cutoffs_dimensionless", "solve_roots"]
 
 #: Default relative tolerance on the wavenumber k of every returned root.
@@ -53,6 +54,10 @@ MAX_ITER = 60
 #: mpmath polish: a root that moves by more than this relative amount is not trusted
 #: (it would have converged to another root) and is reported as not converged.
 MPMATH_MAX_SHIFT = 1e-6
+#: A root is accepted only if its backward error |D| / (|k D_k| + |omega D_omega|) is at
+#: most max(BACKWARD_TOL, rtol): however its iteration ended, a point where the
+#: determinant is not small is not a root (good roots have about 1e-16).
+BACKWARD_TOL = 1e-10
 
 _STATUS_TEXT = {
     K.STATUS_CAPACITY: "ran out of sample storage",
@@ -168,7 +173,8 @@ class Roots:
 
     One entry per root: ``query`` (index into the frequencies asked for), ``mode``
     (n of L(0,n)), ``x`` (k a), ``w`` (omega a / c_s), ``slope`` (dw/dx = c_g/c_s),
-    ``converged`` and ``residual`` (backward error |D| / (|k D_k| + |omega D_omega|)).
+    ``converged``, ``residual`` (backward error |D| / (|k D_k| + |omega D_omega|)) and
+    ``reason`` (why a root is not converged; "" where it is).
     """
 
     query: np.ndarray
@@ -179,46 +185,53 @@ class Roots:
     converged: np.ndarray
     residual: np.ndarray
     cutoffs: np.ndarray
+    reason: np.ndarray
 
 
-def _mp_bessel_set(z):
+def _mp_bessel_set(ctx, z):
     if z == 0:
-        return mpmath.mpf(1), mpmath.mpf(1) / 2, mpmath.mpf(1) / 8
+        return ctx.mpf(1), ctx.mpf(1) / 2, ctx.mpf(1) / 8
     if z > 0:
-        s = mpmath.sqrt(z)
-        return mpmath.besselj(0, s), mpmath.besselj(1, s) / s, mpmath.besselj(2, s) / z
-    s = mpmath.sqrt(-z)
-    return mpmath.besseli(0, s), mpmath.besseli(1, s) / s, mpmath.besseli(2, s) / (s * s)
+        s = ctx.sqrt(z)
+        return ctx.besselj(0, s), ctx.besselj(1, s) / s, ctx.besselj(2, s) / z
+    s = ctx.sqrt(-z)
+    return ctx.besseli(0, s), ctx.besseli(1, s) / s, ctx.besseli(2, s) / (s * s)
 
 
-def mp_determinant(x, w, r):
-    """(D, D_x, D_w) in the current mpmath precision (unscaled)."""
-    x, w, r = mpmath.mpf(x), mpmath.mpf(w), mpmath.mpf(r)
-    fa = _mp_bessel_set(r * w * w - x * x)
-    fb = _mp_bessel_set(w * w - x * x)
+def mp_determinant(x, w, r, ctx=None):
+    """(D, D_x, D_w) unscaled, in the mpmath context ``ctx`` (default: mpmath's own)."""
+    ctx = mpmath.mp if ctx is None else ctx
+    x, w, r = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
+    fa = _mp_bessel_set(ctx, r * w * w - x * x)
+    fb = _mp_bessel_set(ctx, w * w - x * x)
     return combine(x, w, r, *fa, *fb)
 
 
 def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER):
-    """Newton in x at fixed w at ``dps`` digits. Returns (x, dw/dx, converged, residual)."""
-    with mpmath.workdps(dps):
-        xm, wm, rm = mpmath.mpf(x), mpmath.mpf(w), mpmath.mpf(r)
-        tol = mpmath.mpf(10) ** (-dps + 3)
-        ok = False
-        for _ in range(maxiter):
-            D, Dx, Dw = mp_determinant(xm, wm, rm)
-            if Dx == 0:
-                break
-            step = D / Dx
-            xm -= step
-            if abs(step) <= tol * abs(xm):
-                ok = True
-                break
-        D, Dx, Dw = mp_determinant(xm, wm, rm)
-        den = abs(xm * Dx) + abs(wm * Dw)
-        res = float(abs(D) / den) if den else 0.0
-        moved = abs(float(xm) - x) > MPMATH_MAX_SHIFT * max(abs(x), 1e-300)
-        return float(xm), float(-Dx / Dw), ok and not moved, res
+    """Newton in x at fixed w at ``dps`` digits. Returns (x, dw/dx, converged, residual).
+
+    It works in a private mpmath context, so the precision of mpmath's global context,
+    which other threads may be using, is never changed.
+    """
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    xm, wm, rm = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
+    tol = ctx.mpf(10) ** (-dps + 3)
+    ok = False
+    for _ in range(maxiter):
+        D, Dx, Dw = mp_determinant(xm, wm, rm, ctx)
+        if Dx == 0:
+            break
+        step = D / Dx
+        xm -= step
+        if abs(step) <= tol * abs(xm):
+            ok = True
+            break
+    D, Dx, Dw = mp_determinant(xm, wm, rm, ctx)
+    den = abs(xm * Dx) + abs(wm * Dw)
+    res = float(abs(D) / den) if den else 0.0
+    moved = abs(float(xm) - x) > MPMATH_MAX_SHIFT * max(abs(x), 1e-300)
+    return float(xm), float(-Dx / Dw), ok and not moved, res
 
 
 def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
@@ -281,18 +294,30 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
         query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,
                                                            conv, res)
     wq = w[query]
+    reason = np.where(conv, "", f"Newton did not meet rtol={rtol:g} in maxiter={maxiter}"
+                      " iterations").astype(object)
+    too_big = conv & ~(res <= max(BACKWARD_TOL, rtol))
+    conv = conv & ~too_big
+    for i in np.flatnonzero(too_big):
+        reason[i] = (f"backward error {res[i]:.3g} exceeds max(BACKWARD_TOL, rtol) = "
+                     f"{max(BACKWARD_TOL, rtol):.3g}: not a root")
     if precision == "mpmath":
         with Progress(x.size, f"mpmath polish ({dps} digits)", enabled=progress) as prog:
             for i in range(x.size):
                 if x[i] > 0.0:  # a root at k = 0 is exact already (cutoff or omega = 0)
-                    x[i], slope[i], conv[i], res[i] = _mp_polish(x[i], wq[i], r, int(dps),
-                                                                 int(maxiter))
+                    x0 = x[i]
+                    x[i], slope[i], ok, res[i] = _mp_polish(x0, wq[i], r, int(dps), int(maxiter))
+                    if conv[i] and not ok:
+                        reason[i] = (f"the {dps}-digit polish did not converge within "
+                                     f"MPMATH_MAX_SHIFT={MPMATH_MAX_SHIFT:g} of the double root")
+                    conv[i] = conv[i] and ok
                 prog.advance()
     if strict and not conv.all():
         i = int(np.flatnonzero(~conv)[0])
         raise TracerError(f"root of L(0,{mode[i] + 1}) did not converge at omega a/c_s = "
-                          f"{wq[i]:.12g}, k a = {x[i]:.12g} (pass strict=False to keep it flagged)")
+                          f"{wq[i]:.12g}, k a = {x[i]:.12g}: {reason[i]} (pass strict=False to "
+                          "keep it flagged)")
     # one root per (query, branch interval) by construction; order by query, then k
     idx = np.lexsort((x, query))
     return Roots(query[idx], mode[idx] + 1, x[idx], wq[idx], slope[idx], conv[idx], res[idx],
-                 br.cutoffs)
+                 br.cutoffs, reason[idx])

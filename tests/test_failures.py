@@ -121,3 +121,31 @@ def test_results_are_bit_identical_across_processes():
          local)
     assert runs[0].stdout.strip() == runs[1].stdout.strip() == local["out"]
     assert len(local["out"]) == 64  # a real SHA-256 digest
+
+
+def test_mpmath_polish_leaves_other_threads_precision_alone():
+    """The polish works in a private mpmath context: a thread inside its own
+    mpmath.workdps(15) keeps seeing 15 digits while another polishes at 90, and the
+    threaded roots equal the serial ones bit for bit."""
+    import threading
+
+    import mpmath
+
+    serial = ph.modes_at(ROD, 1.2e6, precision="mpmath", dps=90)
+    seen, stop = set(), threading.Event()
+
+    def watcher():
+        with mpmath.workdps(15):
+            while not stop.is_set():
+                seen.add(mpmath.mp.dps)
+
+    t = threading.Thread(target=watcher)
+    t.start()
+    try:
+        threaded = ph.modes_at(ROD, 1.2e6, precision="mpmath", dps=90)
+    finally:
+        stop.set()
+        t.join()
+    assert seen == {15}
+    assert np.array_equal(serial.wavenumber, threaded.wavenumber)
+    assert np.array_equal(serial.group_velocity, threaded.group_velocity)
