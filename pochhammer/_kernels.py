@@ -46,18 +46,32 @@ def det3(x, w, r, form, tab):
     return _combine(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
 
 
+#: newton_w: when the steps stall at the determinant's rounding noise (strong
+#: cancellation between its terms, as for L(0,1) at nu -> -1) without meeting ``tol``,
+#: the best iterate is still accepted if its step is below this (relative), after at
+#: least NOISE_MIN_ITER iterations (so a stall, not a short iteration cap). The
+#: continuation uses such values only as nodes; every returned root is checked again.
+NOISE_STEP = 1e-8
+NOISE_MIN_ITER = 8
+
+
 @numba.njit(cache=True)
 def newton_w(x, w0, r, form, tab, tol, maxit):
     """Root in w at fixed x from w0. Returns (w, converged, dw/dx, backward error)."""
     w = w0
+    best_w, best_step, best_s = w0, math.inf, math.nan
     for _ in range(maxit):
         D, Dx, Dw = det3(x, w, r, form, tab)
         if Dw == 0.0 or not math.isfinite(D) or not math.isfinite(Dw):
             return w, False, math.nan, math.nan
         step = D / Dw
+        if abs(step) < best_step:
+            best_w, best_step, best_s = w, abs(step), -Dx / Dw
         w -= step
         if abs(step) <= tol * max(1.0, abs(w)):
             return w, True, -Dx / Dw, abs(step) / max(abs(w), 1e-300)
+    if maxit >= NOISE_MIN_ITER and best_step <= NOISE_STEP * max(1.0, abs(best_w)):
+        return best_w, True, best_s, best_step / max(abs(best_w), 1e-300)
     return w, False, math.nan, math.nan
 
 

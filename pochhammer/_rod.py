@@ -53,8 +53,9 @@ class Rod:
     youngs_modulus : float
         Young's modulus E, Pa (> 0).
     poisson_ratio : float
-        Poisson ratio nu, dimensionless, ``-1 < nu < 0.5``. The tracer is tested for
-        ``0 <= nu <= 0.499``.
+        Poisson ratio nu, dimensionless: every isotropic solid, ``-1 < nu < 0.5``
+        (auxetic ones included). The tracer is tested against mpmath from nu = -0.999
+        to 0.499.
 
     Notes
     -----

@@ -58,6 +58,13 @@ MPMATH_MAX_SHIFT = 1e-6
 #: most max(BACKWARD_TOL, rtol): however its iteration ended, a point where the
 #: determinant is not small is not a root (good roots have about 1e-16).
 BACKWARD_TOL = 1e-10
+#: A double-precision root that did not meet rtol but whose backward error is below
+#: RESCUE_BACKWARD (so it is near a root, held back by rounding noise) is polished at
+#: RESCUE_DPS digits in mpmath before it is flagged.
+RESCUE_BACKWARD = 1e-6
+RESCUE_DPS = 30
+#: ... and whose slope dw/dx (= c_g/c_s) moves by at most this under the polish.
+RESCUE_SLOPE_TOL = 1e-4
 
 _STATUS_TEXT = {
     K.STATUS_CAPACITY: "ran out of sample storage",
@@ -207,8 +214,10 @@ def mp_determinant(x, w, r, ctx=None):
     return combine(x, w, r, *fa, *fb)
 
 
-def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER):
-    """Newton in x at fixed w at ``dps`` digits. Returns (x, dw/dx, converged, residual).
+def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
+               tol: float | None = None):
+    """Newton in x at fixed w at ``dps`` digits, until a step is below ``tol`` relative
+    (default 10^(3 - dps)). Returns (x, dw/dx, converged, residual).
 
     It works in a private mpmath context, so the precision of mpmath's global context,
     which other threads may be using, is never changed.
@@ -216,7 +225,7 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER):
     ctx = mpmath.MPContext()
     ctx.dps = dps
     xm, wm, rm = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
-    tol = ctx.mpf(10) ** (-dps + 3)
+    tol = ctx.mpf(10) ** (-dps + 3) if tol is None else ctx.mpf(tol)
     ok = False
     for _ in range(maxiter):
         D, Dx, Dw = mp_determinant(xm, wm, rm, ctx)
@@ -301,6 +310,14 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     for i in np.flatnonzero(too_big):
         reason[i] = (f"backward error {res[i]:.3g} exceeds max(BACKWARD_TOL, rtol) = "
                      f"{max(BACKWARD_TOL, rtol):.3g}: not a root")
+    # A root held back by the double-precision noise of the determinant (its terms
+    # cancel, e.g. L(0,1) for nu -> -1) is solved again in mpmath. It counts only if that
+    # meets rtol close to where it started, on a curve of the same slope (a root of a
+    # neighbouring branch would have another).
+    for i in np.flatnonzero(~conv & (res <= RESCUE_BACKWARD) & (x > 0.0)):
+        xi, si, ok, ri = _mp_polish(x[i], wq[i], r, RESCUE_DPS, int(maxiter), tol=1e-3 * rtol)
+        if ok and ri <= max(BACKWARD_TOL, rtol) and abs(si - slope[i]) <= RESCUE_SLOPE_TOL:
+            x[i], slope[i], conv[i], res[i], reason[i] = xi, si, True, ri, ""
     if precision == "mpmath":
         with Progress(x.size, f"mpmath polish ({dps} digits)", enabled=progress) as prog:
             for i in range(x.size):

@@ -47,17 +47,36 @@ def _extremum(f, a, b, sign, tol):
     return (a + b) / 2
 
 
-def roots_at_w(r, w, *, windows=(), window_points=4000, points=200_000, dps=DPS):
-    """Every root x in (0, 1.6 w + 1] at fixed w, ascending, with dw/dx at each.
+def _rayleigh_over_shear(r):
+    """c_R / c_s: the root in (0, 1) of (2 - q)^2 - 4 sqrt(1 - r q) sqrt(1 - q), q = xi^2,
+    divided by q (which removes the trivial root), by bisection."""
+    def g(q):
+        return ((2 - q) ** 2 - 4 * np.sqrt(1 - r * q) * np.sqrt(1 - q)) / q
+    lo, hi = 1e-9, 1.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if np.sign(g(mid)) == np.sign(g(lo)):
+            lo = mid
+        else:
+            hi = mid
+    return float(np.sqrt(0.5 * (lo + hi)))
 
-    ``windows``: (lo, hi) intervals where close pairs may be (searched in mpmath).
+
+def roots_at_w(r, w, *, windows=(), window_points=4000, points=200_000, dps=DPS):
+    """Every root x at fixed w, ascending, with dw/dx at each.
+
+    The scan reaches x = w / (phase speed floor) + 1, the floor being 0.8 min(c_0, c_R)
+    (L(0,1) dips a little below c_R, never far). ``windows``: (lo, hi) intervals where
+    close pairs may be (searched in mpmath).
     """
+    nu = (1.0 - 2.0 * r) / (2.0 * (1.0 - r))
+    floor = 0.8 * min(np.sqrt(2.0 * (1.0 + nu)), _rayleigh_over_shear(r), 1.0)
     ctx_tol = mpmath.mpf(10) ** (-dps + 6)
     found = []
     with mpmath.workdps(dps):
         wm, rm = mpmath.mpf(w), mpmath.mpf(r)
         f = lambda t: _real_eq1(t, wm, rm)  # noqa: E731
-        x = np.linspace(1e-7, 1.6 * w + 1.0, points)
+        x = np.linspace(1e-7, w / floor + 1.0, points)
         d = np.sign(scan_determinant(x, np.full_like(x, w), r))
         inside = np.zeros(x.size, dtype=bool)
         for lo, hi in windows:

@@ -9,15 +9,32 @@ import pochhammer as ph
 from pochhammer._determinant import scaled_determinant
 
 #: Backward error |D| / (|k D_k| + |omega D_omega|) every returned root must meet: a
-#: relative change of (k, omega) of this size would make the determinant vanish.
+#: relative change of (k, omega) of this size would make the determinant vanish. Where
+#: the determinant's terms cancel (nu -> -1), double precision cannot evaluate D better
+#: than eps times its largest term: the bound is then NOISE_FACTOR times that noise over
+#: the same denominator (the roots there are solved in mpmath; it is their evaluation
+#: in double here that is noisy).
 RESIDUAL_TOL = 1e-13
+NOISE_FACTOR = 64 * np.finfo(float).eps
+
+
+def _noise_floor(x, w, r, Dx, Dw):
+    from pochhammer._determinant import bessel_set_numpy
+
+    X = x * x
+    A, B = r * w * w - X, w * w - X
+    f0a, f1a, _, _ = bessel_set_numpy(A, with_f2=False)
+    f0b, f1b, _, _ = bessel_set_numpy(B, with_f2=False)
+    terms = (np.abs(2 * A * (B + X) * f1a * f1b) + np.abs((B - X) ** 2 * f0a * f1b)
+             + np.abs(4 * X * A * f1a * f0b))
+    return NOISE_FACTOR * terms / (np.abs(x * Dx) + np.abs(w * Dw))
 
 rods = st.builds(
     ph.Rod,
     radius=st.floats(1e-4, 0.5),
     density=st.floats(500.0, 20000.0),
     youngs_modulus=st.floats(1e8, 1e12),
-    poisson_ratio=st.floats(0.0, 0.499),
+    poisson_ratio=st.floats(-0.999, 0.499),
 )
 
 
@@ -35,11 +52,14 @@ def test_every_root_satisfies_the_determinant(rod, w):
         ww = 2 * np.pi * br.frequency * a / cs
         D, Dx, Dw, _ = scaled_determinant(x, ww, rod.speed_ratio_squared)
         back = np.abs(D) / (np.abs(x * Dx) + np.abs(ww * Dw))
-        assert np.all(back <= RESIDUAL_TOL)
-        assert np.all(br.residual <= RESIDUAL_TOL)
+        bound = np.maximum(RESIDUAL_TOL, _noise_floor(x, ww, rod.speed_ratio_squared, Dx, Dw))
+        assert np.all(back <= bound)
+        assert np.all(br.residual <= bound)
         # and with the oracle's independent evaluation: a sign change right across the root
-        up = scan_determinant(x * (1 + 1e-9) + 1e-12, ww, rod.speed_ratio_squared)
-        dn = scan_determinant(x * (1 - 1e-9) - 1e-12, ww, rod.speed_ratio_squared)
+        # (1e-9 either side, or further where the noise floor says D cannot be resolved)
+        delta = np.maximum(1e-9, 100 * _noise_floor(x, ww, rod.speed_ratio_squared, Dx, Dw))
+        up = scan_determinant(x * (1 + delta) + 1e-12, ww, rod.speed_ratio_squared)
+        dn = scan_determinant(x * (1 - delta) - 1e-12, ww, rod.speed_ratio_squared)
         ok = (np.sign(up) != np.sign(dn)) | (x == 0)
         assert np.all(ok | (np.abs(br.group_velocity) < 1e-3 * cs))  # not at a double root
 
