@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pochhammer import Rod
-from pochhammer.checks import require_positive
+from pochhammer.checks import require_integer, require_positive
 
 from ._effects import Damping, Held, PrescribedVelocity
 from ._row import row_geometry, study_row
@@ -75,8 +75,7 @@ def tensile_test(scene: Scene, *, strain: float = TENSILE_STRAIN, levels: int = 
     for this test only (the scene itself is not changed).
     """
     strain = require_positive("strain", strain)
-    if not isinstance(levels, (int, np.integer)) or isinstance(levels, bool) or levels < 2:
-        raise ValueError(f"levels={levels!r} must be an integer >= 2 (a line needs two points)")
+    levels = require_integer("levels", levels, minimum=2)  # a line needs two points
     p = scene.particles
     n = p.count
     span = p.positions[-1] - p.positions[0]
@@ -136,9 +135,7 @@ def calibrate(rod: Rod, spacing_over_radius: float, *, length: float, target: fl
     """
     target = rod.youngs_modulus if target is None else require_positive("target", target)
     rtol = require_positive("rtol", rtol)
-    if (not isinstance(max_iterations, (int, np.integer)) or isinstance(max_iterations, bool)
-            or max_iterations < 1):
-        raise ValueError(f"max_iterations={max_iterations!r} must be an integer >= 1")
+    max_iterations = require_integer("max_iterations", max_iterations, minimum=1)
     g = row_geometry(rod, spacing_over_radius, length=length)
     kn = target * math.pi * g.radius ** 2 / g.spacing  # first guess from the long-wave formula
     for it in range(1, max_iterations + 1):

@@ -12,9 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pochhammer.checks import require_positive
+from pochhammer.checks import require_integer, require_positive
 
 from . import _kernels as K
+from ._effects import PrescribedVelocity
 from ._layout import KernelInputs
 from ._scene import Scene
 from ._stability import resolve_dt
@@ -79,6 +80,22 @@ class SimulationResult:
         return lines
 
 
+#: Largest memory (bytes) one run may plan for: the sampled excitations and imposed
+#: velocities (8 bytes per step each) and the recorded sensors (8 bytes per record each).
+#: A run whose estimate exceeds it is refused before anything is allocated.
+MEMORY_LIMIT = 2 * 2**30
+
+
+def _check_memory(scene, duration, dt, steps, every) -> None:
+    per_step = len(scene.excitations) + sum(isinstance(e, PrescribedVelocity) for e in scene.effects)
+    need = 8.0 * (steps + 1) * per_step + 8.0 * (steps // every + 1) * len(scene.sensors)
+    if not need <= MEMORY_LIMIT:
+        raise ValueError(f"duration={duration!r} s at dt={dt:.4g} s is {steps} steps: the run "
+                         f"would need about {need / 2**30:.3g} GiB, above dem's limit of "
+                         f"{MEMORY_LIMIT / 2**30:.3g} GiB (dem._simulation.MEMORY_LIMIT); "
+                         "shorten it, or record less often (record_every)")
+
+
 def _steps(duration, dt) -> int:
     duration = require_positive("duration", duration)
     return max(1, int(math.ceil(duration / dt - 1e-9)))
@@ -138,12 +155,15 @@ def simulate(scene: Scene, *, duration: float, dt: float | None = None,
     ``dt=None`` uses ``DEFAULT_DT_FRACTION`` of :func:`critical_timestep`; a dt at or above
     the limit is refused. Sensors are recorded every ``record_every`` steps.
     """
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene={scene!r} must be a dem.Scene")
     if not scene.sensors:
         raise ValueError("the scene has no sensors: nothing would be recorded")
-    if not isinstance(record_every, (int, np.integer)) or record_every < 1:
-        raise ValueError(f"record_every={record_every!r} must be an integer >= 1")
+    record_every = require_integer("record_every", record_every, minimum=1)
+    duration = require_positive("duration", duration)
     dt = resolve_dt(scene, dt)
     steps = _steps(duration, dt)
+    _check_memory(scene, duration, dt, steps, record_every)
     fext, exc_p, exc_dir = _excitation_arrays(scene, dt, steps)
     out, kernel, elapsed = _run(scene, fext, exc_p, exc_dir, dt, steps, record_every)
     times = np.arange(out.shape[0]) * dt * record_every

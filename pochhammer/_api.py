@@ -9,7 +9,7 @@ import numpy as np
 from ._results import Branch, DispersionCurves, ModeSet
 from ._rod import Rod
 from ._tracer import MAX_ITER, RTOL, Roots, cutoffs_dimensionless, solve_roots
-from .checks import as_float_array, require_finite
+from .checks import as_float_array, require_finite, require_integer
 
 __all__ = ["modes_at", "dispersion", "phase_velocity", "group_velocity", "cutoff_frequencies"]
 
@@ -23,7 +23,12 @@ def _check_rod(rod) -> Rod:
 def _roots(rod: Rod, frequencies, rtol, precision, dps, strict, progress=False,
            maxiter=MAX_ITER) -> tuple[np.ndarray, Roots]:
     f = as_float_array("frequencies", frequencies, minimum=0.0)
-    w = 2.0 * math.pi * f * rod.radius / rod.c_s
+    with np.errstate(over="ignore"):
+        w = 2.0 * math.pi * f * rod.radius / rod.c_s
+    if not np.all(np.isfinite(w)):
+        bad = f[~np.isfinite(w)][0]
+        raise ValueError(f"frequencies contains {float(bad)!r} Hz: with radius {rod.radius!r} m and c_s = "
+                         f"{rod.c_s!r} m/s its omega a/c_s overflows a double")
     return f, solve_roots(rod.speed_ratio_squared, w, rtol=rtol, precision=precision, dps=dps,
                           strict=strict, progress=progress, maxiter=maxiter)
 
@@ -124,8 +129,7 @@ def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "d
 
 
 def _forward(rod, frequencies, mode, rtol, which):
-    if not isinstance(mode, (int, np.integer)) or isinstance(mode, bool) or mode < 1:
-        raise ValueError(f"mode={mode!r} must be an integer >= 1 (n of L(0,n))")
+    require_integer("mode", mode, minimum=1)  # n of L(0,n)
     f, roots = _roots(_check_rod(rod), frequencies, rtol, "double", 30, True)
     k, vp, vg = _si(rod, roots)
     out = np.full(f.size, np.nan)
@@ -162,8 +166,7 @@ def cutoff_frequencies(rod: Rod, count: int) -> np.ndarray:
     ``2 J1(alpha a) - (c_p/c_s)^2 (alpha a) J0(alpha a) = 0`` (L(0,1) has none).
     """
     rod = _check_rod(rod)
-    if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 1:
-        raise ValueError(f"count={count!r} must be an integer >= 1")
+    count = require_integer("count", count, minimum=1)
     w_lim = 4.0 * count + 8.0
     while True:
         w = cutoffs_dimensionless(rod.speed_ratio_squared, w_lim)

@@ -6,6 +6,8 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 
+import numpy as np
+
 from .checks import require_in_open_interval, require_positive
 
 __all__ = ["Rod", "rayleigh_speed_ratio", "speed_ratio_squared", "poisson_ratio_of"]
@@ -82,6 +84,15 @@ class Rod:
                            require_positive("youngs_modulus", self.youngs_modulus))
         object.__setattr__(self, "poisson_ratio",
                            require_in_open_interval("poisson_ratio", self.poisson_ratio, -1.0, 0.5))
+        # every derived speed must be a positive finite double (E / rho can overflow or
+        # underflow even when E and rho are fine on their own)
+        with np.errstate(all="ignore"):
+            speeds = {"c_s": self.c_s, "c_p": self.c_p, "c_bar": self.c_bar}
+        for name, v in speeds.items():
+            if not (math.isfinite(v) and v > 0.0):
+                raise ValueError(f"youngs_modulus={self.youngs_modulus!r} Pa and density="
+                                 f"{self.density!r} kg/m^3 give {name} = {v!r} m/s; their ratio "
+                                 "must keep the wave speeds positive and finite in double precision")
 
     @classmethod
     def from_speeds(cls, *, radius: float, density: float, c_p: float, c_s: float) -> "Rod":

@@ -18,7 +18,7 @@ from ._bessel_table import bessel_table
 from ._determinant import combine
 from .progress import Progress
 from ._rod import poisson_ratio_of
-from .checks import as_float_array, require_positive
+from .checks import as_float_array, require_integer, require_positive
 
 __all__ = ["TracerError", "RTOL", "NEWTON_TOL", "PREDICTOR_TOL", "GAP_FRACTION",
            "MAX_STEP", "MIN_STEP", "INCLUDE_FACTOR", "MPMATH_MAX_SHIFT", "NU_ZERO_TOL",
@@ -58,6 +58,15 @@ MPMATH_MAX_SHIFT = 1e-6
 #: most max(BACKWARD_TOL, rtol): however its iteration ended, a point where the
 #: determinant is not small is not a root (good roots have about 1e-16).
 BACKWARD_TOL = 1e-10
+#: Largest memory (bytes) one call may plan for: the continuation stores every branch at
+#: every step (about 16 bytes x steps x branches, growing as (omega a/c_s)^2) plus the
+#: roots. A call whose estimate exceeds it is refused up front with the numbers.
+MEMORY_LIMIT = 2 * 2**30
+#: At w = omega a / c_s below this only L(0,1) exists and the products of the
+#: determinant's terms (x^2 w^2 ~ w^4) would underflow; the root there is the
+#: Rayleigh-Love series x = w / (c_0/c_s (1 - nu^2 x^2 / 4)), whose O(x^4) remainder is
+#: below 1e-200 relative (the continuation is accurate to 1e-14 down to w = 1e-80).
+W_SERIES = 1e-60
 #: A double-precision root that did not meet rtol but whose backward error is below
 #: RESCUE_BACKWARD (so it is near a root, held back by rounding noise) is polished at
 #: RESCUE_DPS digits in mpmath before it is flagged.
@@ -148,6 +157,9 @@ def _trace(r: float, w_max: float, *, rtol: float):
     tab = bessel_table(1.5 * max(x_cap, w_inc) + 4.0)
     cap = 4096 + int(200 * w_inc)
     for _ in range(6):
+        if 16.0 * cap * w_start.size > MEMORY_LIMIT:
+            raise TracerError(f"tracing {w_start.size} branches to omega a/c_s = {w_max:.6g} "
+                              f"would need more than MEMORY_LIMIT = {MEMORY_LIMIT / 2**30:.3g} GiB")
         status, count, xs, W, S, end = K.trace(
             r, form, w_start, slope_start, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
             GAP_FRACTION, NEWTON_TOL, MAX_ITER, cap, x_cap, tab)
@@ -261,10 +273,63 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
             guess = float(np.interp(xl[i], nx, nw))
             wb, ok, _, _ = K.newton_w(xl[i], guess, br.r, K.FORM_NU0, tab, NEWTON_TOL, MAX_ITER)
             below[i] += (wb if ok else guess) < w[i]
-    return (np.concatenate([query, np.arange(w.size)]), np.concatenate([mode, below]),
-            np.concatenate([x, xl]), np.concatenate([slope, np.full(w.size, sq2)]),
-            np.concatenate([conv, np.ones(w.size, dtype=bool)]),
+    query = np.concatenate([query, np.arange(w.size)])
+    mode = np.concatenate([mode, below])
+    x = np.concatenate([x, xl])
+    slope = np.concatenate([slope, np.full(w.size, sq2)])
+    # Exactly at a crossing the line and the branch share (k, omega) and each ranks the
+    # other as not below it, so both get one label. The limit from below the crossing
+    # (where the steeper line is the lower branch) gives the line n and the branch n + 1.
+    order = np.lexsort((-slope, mode, query))
+    same = (np.diff(query[order]) == 0) & (np.diff(mode[order]) == 0)
+    mode[order[1:][same]] += 1
+    return (query, mode, x, slope, np.concatenate([conv, np.ones(w.size, dtype=bool)]),
             np.concatenate([res, np.zeros(w.size)]))
+
+
+def _branch_estimate(r: float, w_max: float) -> tuple:
+    """(branches traced, initial samples per branch) for frequencies up to w_max: the
+    cutoffs of both k = 0 families are about pi / 1 and pi / sqrt(r) apart in w."""
+    w_inc = INCLUDE_FACTOR * w_max + 1.0
+    return int(w_inc * (1.0 + math.sqrt(r)) / math.pi) + 3, 4096 + int(200 * w_inc)
+
+
+def _check_memory(r: float, w: np.ndarray) -> None:
+    w_max = float(w.max())
+    nb, cap = _branch_estimate(r, w_max)
+    need = 16.0 * nb * cap + 64.0 * nb * w.size
+    if not need <= MEMORY_LIMIT:
+        raise ValueError(f"frequencies reach omega a/c_s = {w_max:.4g}: tracing {float(nb):.4g} branches at "
+                         f"{w.size} frequencies needs about {need / 2**30:.3g} GiB, above the limit "
+                         f"of {MEMORY_LIMIT / 2**30:.3g} GiB (pochhammer._tracer.MEMORY_LIMIT); "
+                         "ask for lower frequencies (or fewer)")
+
+
+def _with_series(r: float, w: np.ndarray, tiny: np.ndarray, options: dict) -> Roots:
+    """Roots at w <= W_SERIES from the Rayleigh-Love series (L(0,1) only), the others
+    from the tracer, merged in the order solve_roots returns them."""
+    nu = poisson_ratio_of(r)
+    c0 = math.sqrt(2.0 * (1.0 + nu))  # c_0 / c_s
+    wt = w[tiny]
+    x = wt / c0
+    x = wt / (c0 * (1.0 - nu * nu * x * x / 4.0))  # one step: the correction is < 1e-120
+    slope = c0 * (1.0 - 3.0 * nu * nu * x * x / 4.0)
+    q = np.flatnonzero(tiny)
+    n = q.size
+    if tiny.all():
+        parts = Roots(q, np.ones(n, dtype=np.int64), x, wt, slope, np.ones(n, dtype=bool),
+                      np.zeros(n), np.zeros(1), np.full(n, "", dtype=object))
+        return parts
+    rest = np.flatnonzero(~tiny)
+    other = solve_roots(r, w[rest], **options)
+    query = np.concatenate([rest[other.query], q])
+    fields = [np.concatenate([getattr(other, f), v]) for f, v in (
+        ("mode", np.ones(n, dtype=np.int64)), ("x", x), ("w", wt), ("slope", slope),
+        ("converged", np.ones(n, dtype=bool)), ("residual", np.zeros(n)),
+        ("reason", np.full(n, "", dtype=object)))]
+    idx = np.lexsort((fields[1], query))
+    mode, xx, ww, ss, cv, rs, rsn = (f[idx] for f in fields)
+    return Roots(query[idx], mode, xx, ww, ss, cv, rs, other.cutoffs, rsn)
 
 
 def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str = "double",
@@ -278,18 +343,22 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     mpmath polish (True, or None for "on a terminal"); off by default, since a library
     call should not write to the terminal unasked.
     """
-    if not isinstance(maxiter, (int, np.integer)) or isinstance(maxiter, bool) or maxiter < 1:
-        raise ValueError(f"maxiter={maxiter!r} must be an integer >= 1")
+    maxiter = require_integer("maxiter", maxiter, minimum=1)
     rtol = require_positive("rtol", rtol)
     if not rtol < 1.0:
         raise ValueError(f"rtol={rtol!r} must be < 1")
     if precision not in ("double", "mpmath"):
         raise ValueError(f"precision={precision!r} must be 'double' or 'mpmath'")
-    if precision == "mpmath" and (not isinstance(dps, (int, np.integer)) or dps < 16):
-        raise ValueError(f"dps={dps!r} must be an integer >= 16 (decimal digits for mpmath)")
+    if precision == "mpmath":
+        dps = require_integer("dps", dps, minimum=16)  # decimal digits for mpmath
     w = as_float_array("frequencies", w, minimum=0.0)
     if abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
         r = 0.5
+    _check_memory(r, w)
+    tiny = (w > 0.0) & (w <= W_SERIES)
+    if tiny.any():
+        return _with_series(r, w, tiny, dict(rtol=rtol, precision=precision, dps=dps,
+                                             strict=strict, progress=progress, maxiter=maxiter))
     order = np.argsort(w, kind="stable")
     ws = w[order]
     w_max = float(ws[-1]) if ws[-1] > 0 else 1.0

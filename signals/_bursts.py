@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pochhammer.checks import require_positive
+from pochhammer.checks import as_real_array, require_finite, require_integer, require_positive
 
 __all__ = ["tone_burst", "tone_burst_spectrum", "burst_duration", "DEFAULT_CYCLES"]
 
@@ -14,10 +14,7 @@ DEFAULT_CYCLES = 5
 
 
 def _check(frequency, cycles):
-    f = require_positive("frequency", frequency)
-    if not isinstance(cycles, (int, np.integer)) or isinstance(cycles, bool) or cycles < 1:
-        raise ValueError(f"cycles={cycles!r} must be an integer >= 1")
-    return f, int(cycles)
+    return require_positive("frequency", frequency), require_integer("cycles", cycles, minimum=1)
 
 
 def burst_duration(frequency: float, *, cycles: int = DEFAULT_CYCLES) -> float:
@@ -49,7 +46,8 @@ def tone_burst(t, frequency: float, *, cycles: int = DEFAULT_CYCLES, amplitude: 
     0.0
     """
     f, n = _check(frequency, cycles)
-    t = np.asarray(t, dtype=float)
+    t = as_real_array("t", t)  # a NaN time has no burst value: refused, not zero
+    amplitude = require_finite("amplitude", amplitude)
     ph = 2 * np.pi * f * t
     s = amplitude * np.sin(ph) * 0.5 * (1 - np.cos(ph / n))
     return np.where((t >= 0) & (t <= n / f), s, 0.0)
@@ -67,7 +65,8 @@ def tone_burst_spectrum(omega, frequency: float, *, cycles: int = DEFAULT_CYCLES
     and the integral of exp(i b t) over [0, T] is T exp(i b T / 2) sinc(b T / 2 pi).
     """
     f, n = _check(frequency, cycles)
-    w = np.asarray(omega, dtype=float)
+    w = as_real_array("omega", omega)
+    amplitude = require_finite("amplitude", amplitude)
     T = n / f
     a = 2 * np.pi * f
 

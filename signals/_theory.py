@@ -10,7 +10,7 @@ from scipy import fft as sfft
 
 import pochhammer
 from pochhammer import Rod
-from pochhammer.checks import as_float_array, require_positive
+from pochhammer.checks import as_float_array, require_integer, require_positive
 
 from ._bursts import DEFAULT_CYCLES, tone_burst_spectrum
 
@@ -83,8 +83,7 @@ def theoretical_signal(rod: Rod, t, frequency: float, travel_length: float, *,
         raise ValueError("t must be uniformly spaced and start at 0")
     if transits is None:
         transits = int((t[-1] * rod.c_bar / L + 1) // 2) + 1
-    if not isinstance(transits, (int, np.integer)) or transits < 1:
-        raise ValueError(f"transits={transits!r} must be an integer >= 1")
+    transits = require_integer("transits", transits, minimum=1)
     m, om = _fft_grid(t, dt)
     S = tone_burst_spectrum(om, frequency, cycles=cycles)
     keep = np.abs(S) > SPECTRUM_FLOOR * np.abs(S).max()

@@ -13,11 +13,27 @@ from pochhammer.checks import as_float_array, require_finite, require_positive
 
 from ._analysis import DegenerateSignalWarning, envelope
 
-__all__ = ["PeakToPeak", "peak_to_peak_velocity", "SEPARATION", "PacketError"]
+__all__ = ["PeakToPeak", "peak_to_peak_velocity", "SEPARATION", "PacketError",
+           "MIN_PEAK_TO_MEDIAN", "MIN_WIDTH_FRACTION", "CENTROID_TOLERANCE"]
 
 #: Between the two packets the envelope must fall below this fraction of the smaller
 #: peak, or the packets are taken to overlap (and no velocity is returned).
 SEPARATION = 0.5
+#: A packet is there only if its envelope peak is at least this many times the noise
+#: level: the median of the envelope before the direct arrival's window opens (the
+#: pre-trigger record; the whole record's if that holds fewer than NOISE_MIN_SAMPLES).
+#: In Gaussian noise alone the largest envelope peak is about 4 times the median.
+MIN_PEAK_TO_MEDIAN = 10.0
+NOISE_MIN_SAMPLES = 16
+#: With the burst's ``delay`` (half its duration) known, a packet is a packet only if the
+#: envelope's full width at half maximum is at least this fraction of ``delay`` (an
+#: N-cycle Hann burst's is ``delay``; dispersion only widens it; noise peaks are a few
+#: samples wide).
+MIN_WIDTH_FRACTION = 0.5
+#: With the burst's ``frequency`` known, each packet's spectral centroid must lie within
+#: this relative distance of it; else the record holds something else (e.g. what leaks
+#: through a chain driven above its cutoff).
+CENTROID_TOLERANCE = 0.5
 
 
 class PacketError(ValueError):
@@ -48,8 +64,27 @@ def _subsample_peak(t, env, i):
     return t[i] + shift * (t[1] - t[0])
 
 
+def _half_width(env, i):
+    """Samples from peak i to where the envelope first falls below half of it, each side."""
+    half = 0.5 * env[i]
+    below = np.flatnonzero(env[:i] < half)
+    lo = int(below[-1]) + 1 if below.size else 0
+    above = np.flatnonzero(env[i:] < half)
+    hi = i + int(above[0]) if above.size else env.size
+    return lo, hi
+
+
+def _centroid(x, dt, lo, hi):
+    """Power-weighted mean frequency (Hz) of x[lo:hi] under a Hann window."""
+    seg = x[lo:hi] * np.hanning(hi - lo)
+    p = np.abs(np.fft.rfft(seg)) ** 2
+    f = np.fft.rfftfreq(seg.size, dt)
+    return float((f * p).sum() / p.sum()) if p.sum() > 0 else math.nan
+
+
 def peak_to_peak_velocity(t, x, travel_length: float, *, speed_range, delay: float = 0.0,
-                          separation: float = SEPARATION, strict: bool = False) -> PeakToPeak:
+                          frequency: float | None = None, separation: float = SEPARATION,
+                          strict: bool = False) -> PeakToPeak:
     """Velocity from the envelope peaks of the direct arrival and its first echo.
 
     Parameters
@@ -65,7 +100,11 @@ def peak_to_peak_velocity(t, x, travel_length: float, *, speed_range, delay: flo
         is sought in ``delay + [L/c_max, L/c_min]`` and the echo in
         ``delay + [3L/c_max, 3L/c_min]``; the windows must not overlap (c_max < 3 c_min).
     delay : float
-        Time of the excitation's own envelope peak, s (N / 2f for an N-cycle burst).
+        Time of the excitation's own envelope peak, s (N / 2f for an N-cycle burst). When
+        > 0 it also sets the narrowest packet accepted (:data:`MIN_WIDTH_FRACTION`).
+    frequency : float, optional
+        The burst's centre frequency, Hz: each packet's spectral centroid must be within
+        :data:`CENTROID_TOLERANCE` of it.
     separation : float
         See :data:`SEPARATION`.
     strict : bool
@@ -75,8 +114,11 @@ def peak_to_peak_velocity(t, x, travel_length: float, *, speed_range, delay: flo
     -------
     PeakToPeak
         A peak at the edge of its window (no packet inside), windows beyond the record,
-        or overlapping packets give ``ok=False`` with a reason, never a wrong number. A
-        constant signal warns (DegenerateSignalWarning) and gives NaN.
+        overlapping packets, a packet no stronger than the record's noise
+        (:data:`MIN_PEAK_TO_MEDIAN`), narrower than the burst
+        (:data:`MIN_WIDTH_FRACTION`) or of another frequency (:data:`CENTROID_TOLERANCE`)
+        give ``ok=False`` with a reason, never a wrong number. A constant signal warns
+        (DegenerateSignalWarning) and gives NaN.
     """
     t = as_float_array("t", t)
     x = as_float_array("x", x)
@@ -96,6 +138,8 @@ def peak_to_peak_velocity(t, x, travel_length: float, *, speed_range, delay: flo
         raise ValueError(f"speed_range={speed_range!r} must satisfy 0 < c_min < c_max < 3 c_min "
                          "(else the direct and echo windows overlap)")
     delay = require_finite("delay", delay)
+    if frequency is not None:
+        frequency = require_positive("frequency", frequency)
     if not 0 < separation < 1:
         raise ValueError(f"separation={separation!r} must satisfy 0 < separation < 1")
 
@@ -110,6 +154,8 @@ def peak_to_peak_velocity(t, x, travel_length: float, *, speed_range, delay: flo
         return PeakToPeak(math.nan, math.nan, math.nan, False, "constant signal")
     env = envelope(x)
     peaks = []
+    quiet = int(np.searchsorted(t, delay + L / c_max))  # samples before any packet can arrive
+    noise = float(np.median(env[:quiet] if quiet >= NOISE_MIN_SAMPLES else env))
     for name, lo, hi in (("direct arrival", delay + L / c_max, delay + L / c_min),
                          ("echo", delay + 3 * L / c_max, delay + 3 * L / c_min)):
         if lo >= t[-1]:
@@ -129,6 +175,23 @@ def peak_to_peak_velocity(t, x, travel_length: float, *, speed_range, delay: flo
     if env[i1:i2 + 1].min() > separation * min(env[i1], env[i2]):
         return fail("the direct arrival and its echo overlap (the envelope does not fall "
                     f"below {separation} of the smaller peak between them)")
+    for name, i in (("direct arrival", i1), ("echo", i2)):
+        if not env[i] >= MIN_PEAK_TO_MEDIAN * noise:
+            return fail(f"{name}: its envelope peak is only {env[i] / noise:.3g} times the "
+                        f"noise level (the median envelope before any arrival; a packet needs "
+                        f"{MIN_PEAK_TO_MEDIAN:g}): noise, not a packet")
+        lo, hi = _half_width(env, i)
+        if delay > 0 and (hi - lo) * dt < MIN_WIDTH_FRACTION * delay:
+            return fail(f"{name}: the envelope is {(hi - lo) * dt:.3g} s wide at half its peak, "
+                        f"narrower than {MIN_WIDTH_FRACTION:g} x the burst's {delay:.3g} s: not a "
+                        "packet of this burst")
+        if frequency is not None:
+            w = hi - lo
+            fc = _centroid(x, dt, max(0, lo - w), min(x.size, hi + w))
+            if not abs(fc / frequency - 1.0) <= CENTROID_TOLERANCE:
+                return fail(f"{name}: its spectral centroid {fc:.4g} Hz is not within "
+                            f"{CENTROID_TOLERANCE:g} of the burst's {frequency:.4g} Hz: it is not "
+                            "this burst (e.g. leakage of a burst the medium does not carry)")
     t1 = _subsample_peak(t, env, i1)
     t2 = _subsample_peak(t, env, i2)
     return PeakToPeak(2 * L / (t2 - t1), t1, t2, True)

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 from .. import knak2022
 from .._rod import Rod
-from ..checks import require_finite, require_positive
+from ..checks import require_finite, require_integer, require_positive
 
 __all__ = ["StudyConfig", "STIFFNESS_CHOICES", "THEORY_DT"]
 
@@ -22,9 +22,7 @@ THEORY_NYQUIST_FACTOR = 4.0
 
 
 def _count(name: str, value, minimum: int) -> int:
-    if not isinstance(value, int) or isinstance(value, bool) or value < minimum:
-        raise ValueError(f"{name}={value!r} must be an integer >= {minimum}")
-    return value
+    return require_integer(name, value, minimum=minimum)
 
 
 def _floats(name: str, values, *, allow_empty: bool = False) -> tuple:

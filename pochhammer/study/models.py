@@ -101,7 +101,7 @@ def model_velocities(cfg: StudyConfig, spacing_over_radius: float, contact_stiff
     vel, flags = [], []
     for k, f in enumerate(cfg.frequencies):
         r = sg.peak_to_peak_velocity(t, sig[k], travel, speed_range=window,
-                                     delay=cfg.cycles / (2 * f))
+                                     delay=cfg.cycles / (2 * f), frequency=f)
         vel.append(r.velocity)
         flags.append(r.reason)
     return ModelVelocities(tuple(vel), tuple(flags), travel, n, g.particle_density,

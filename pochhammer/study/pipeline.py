@@ -47,7 +47,7 @@ def theory_velocities(cfg: StudyConfig, k_of, progress):
     for f in cfg.frequencies:
         x = sg.theoretical_signal(cfg.rod, t, f, cfg.length, cycles=cfg.cycles, wavenumber=k_of)
         r = sg.peak_to_peak_velocity(t, x, cfg.length, speed_range=cfg.speed_range(cfg.rod.c_bar),
-                                     delay=cfg.cycles / (2 * f))
+                                     delay=cfg.cycles / (2 * f), frequency=f)
         out.append(r.velocity)
         progress.advance()
     return tuple(out)
