@@ -280,8 +280,11 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
     # Exactly at a crossing the line and the branch share (k, omega) and each ranks the
     # other as not below it, so both get one label. The limit from below the crossing
     # (where the steeper line is the lower branch) gives the line n and the branch n + 1.
+    # (Two roots of one backward-wave branch share a label too, but not their k.)
     order = np.lexsort((-slope, mode, query))
-    same = (np.diff(query[order]) == 0) & (np.diff(mode[order]) == 0)
+    xo = x[order]
+    same = ((np.diff(query[order]) == 0) & (np.diff(mode[order]) == 0)
+            & (np.abs(np.diff(xo)) <= 1e-9 * np.maximum(xo[1:], xo[:-1])))
     mode[order[1:][same]] += 1
     return (query, mode, x, slope, np.concatenate([conv, np.ones(w.size, dtype=bool)]),
             np.concatenate([res, np.zeros(w.size)]))
