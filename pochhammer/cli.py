@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -24,10 +25,33 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _float_list(text: str) -> list[float]:
+    """A comma-separated list of finite numbers, none empty and none twice."""
+    items = [t.strip() for t in text.split(",")]
+    if not items or any(not t for t in items):
+        raise argparse.ArgumentTypeError(f"'{text}' has an empty item; give numbers separated "
+                                         "by single commas")
     try:
-        return [float(t) for t in text.split(",") if t.strip()]
+        values = [float(t) for t in items]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a comma-separated list of numbers")
+        raise argparse.ArgumentTypeError(f"'{text}' is not a comma-separated list of numbers") from None
+    if not all(np.isfinite(values)):
+        raise argparse.ArgumentTypeError(f"'{text}' holds a value that is not finite")
+    if len(set(values)) != len(values):
+        raise argparse.ArgumentTypeError(f"'{text}' lists a value more than once")
+    return values
+
+
+def _writable_file(option: str, path) -> None:
+    """Refuse, before any work, an output file that cannot be written."""
+    if path is None:
+        return
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        raise ValueError(f"{option}={path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"{option}={path}: folder {folder} is not writable")
+    if Path(path).is_dir():
+        raise ValueError(f"{option}={path} is a folder; give a file name")
 
 
 def _add_rod_options(p: argparse.ArgumentParser) -> None:
@@ -98,7 +122,11 @@ def _build_parser() -> argparse.ArgumentParser:
                                    "source, DEM peak-to-peak velocities at each frequency and their "
                                    "RSS against the Pochhammer-Chree L(0,1) group velocity; then a "
                                    "continuous search over the spacing and the stiffness sensitivity.")
-    r.add_argument("--out", metavar="DIR", default="study", help="output folder (default %(default)s)")
+    r.add_argument("--out", metavar="DIR", default="study",
+                   help="output folder (default %(default)s); a rerun replaces an earlier run's "
+                        "outputs there as a whole")
+    r.add_argument("--overwrite", action="store_true",
+                   help="replace --out even if it holds files pochhammer did not write")
     r.add_argument("--spacings", type=_float_list, default=None, metavar="S1,S2,...",
                    help="spacings as multiples of R (default 0.95,1.03,1.05,1.15)")
     r.add_argument("--frequencies", type=_float_list, default=None, metavar="F1,F2,...",
@@ -128,8 +156,9 @@ def _frequencies(args) -> np.ndarray:
         if not args.frequencies:
             raise ValueError("--frequencies must list at least one frequency")
         return np.asarray(args.frequencies, dtype=float)
-    if args.points < 1:
-        raise ValueError(f"--points={args.points} must be >= 1")
+    if args.points < 2:
+        raise ValueError(f"--points={args.points} must be >= 2 (it spans --fmin..--fmax; for one "
+                         "frequency use --frequencies F)")
     if not (0.0 <= args.fmin <= args.fmax):
         raise ValueError(f"--fmin={args.fmin} and --fmax={args.fmax} must satisfy 0 <= fmin <= fmax")
     return np.linspace(args.fmin, args.fmax, args.points)
@@ -140,6 +169,10 @@ def _cmd_curves(args) -> int:
 
     rod = _rod(args)
     f = _frequencies(args)
+    if args.dps < 16:
+        raise ValueError(f"--dps={args.dps} must be >= 16 (decimal digits for mpmath)")
+    for option in ("csv", "json", "plot"):
+        _writable_file(f"--{option}", getattr(args, option))
     curves = dispersion(rod, f, rtol=RTOL if args.rtol is None else args.rtol,
                         precision=args.precision, dps=args.dps, progress=None)
     print(f"rod: a = {rod.radius:g} m, rho = {rod.density:g} kg/m^3, E = {rod.youngs_modulus:g} Pa, "
@@ -187,6 +220,8 @@ def _cmd_simulate(args) -> int:
     rod = _rod(args)
     require_positive("--frequency", args.frequency)
     require_finite("--amplitude", args.amplitude)
+    for option in ("csv", "plot"):
+        _writable_file(f"--{option}", getattr(args, option))
     if args.stiffness == "published":
         knak2022.published_contact_modulus(args.spacing, name="--spacing")
     kn, _ = model_stiffness(rod, args.spacing, args.stiffness, length=args.length, modulus=False)
@@ -210,7 +245,7 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_reproduce(args) -> int:
-    from .study import StudyConfig, make_executor, run_study
+    from .study import StudyConfig, check_out_dir, make_executor, run_study
 
     kw = {}
     if args.spacings is not None:
@@ -218,9 +253,11 @@ def _cmd_reproduce(args) -> int:
     if args.frequencies is not None:
         kw["frequencies"] = tuple(args.frequencies)
     cfg = StudyConfig(stiffness=args.stiffness, search=not args.no_search, **kw)
+    check_out_dir(args.out, overwrite=args.overwrite)  # before any work
     ex = make_executor(args.scheduler) if args.scheduler else None
     try:
-        run_study(cfg, args.out, executor=ex, progress=None, stream=sys.stdout)
+        run_study(cfg, args.out, executor=ex, progress=None, stream=sys.stdout,
+                  overwrite=args.overwrite)
     finally:
         if ex is not None:
             ex.shutdown()
@@ -231,6 +268,8 @@ def _cmd_reproduce(args) -> int:
 def _cmd_bench(args) -> int:
     if args.repeats < 1:
         raise ValueError(f"--repeats={args.repeats} must be >= 1")
+    for option in ("json", "plot"):
+        _writable_file(f"--{option}", getattr(args, option))
     from . import bench
 
     run = bench.run_dem_benchmark if args.target == "dem" else bench.run_tracer_benchmark

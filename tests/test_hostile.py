@@ -136,3 +136,24 @@ def test_pcc_rss_envelope_do_not_depend_on_the_scale(scale):
     if scale < 1:
         assert sg.rss(a * p, b * p) == pytest.approx(sg.rss(a, b) * p * p, rel=1e-15)
     assert sg.pcc(a * scale, b * scale) == pytest.approx(sg.pcc(a, b), rel=1e-12)
+
+
+@pytest.mark.parametrize("args,part", [
+    (["curves", "--fmax", "1e12", "--points", "2"], "GiB, above the limit"),  # was 149 s, traceback
+    (["simulate", "--duration", "1e3"], "GiB, above dem's limit"),  # was no answer in 240 s
+    (["reproduce", "--out", "/proc/x"], "cannot write in '/proc'"),  # was refused after 35 s
+    (["bench", "tracer", "--json", "/missing/x.json"], "/missing does not exist"),
+    (["curves", "--points", "1"], "--points=1 must be >= 2"),  # fmax was ignored
+    (["curves", "--frequencies", "1,,2"], "empty item"),
+    (["curves", "--dps", "0"], "--dps=0 must be >= 16"),
+    (["reproduce", "--spacings", "1.03,1.03"], "more than once"),
+    (["curves", "--radius", "nan"], "radius"),
+])
+def test_cli_refuses_before_any_work_in_one_line(args, part):
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-m", "pochhammer", *args], capture_output=True, text=True,
+                       timeout=120)  # refused early: well before this
+    lines = p.stderr.strip().splitlines()
+    assert p.returncode == 2 and len(lines) == 1 and part in lines[0], p.stderr

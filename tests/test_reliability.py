@@ -73,7 +73,8 @@ def test_failed_study_leaves_nothing_in_the_output_folder(tmp_path, monkeypatch)
     cfg = rp.StudyConfig(spacings=(1.03,), frequencies=(80e3,), search=False, stiffness="calibrated")
     with pytest.raises(RuntimeError, match="plotting failed"):
         rp.run_study(cfg, tmp_path / "out", executor=rp.SerialExecutor())
-    assert list((tmp_path / "out").iterdir()) == []
+    assert not (tmp_path / "out").exists()  # nothing written, not even the folder
+    assert list(tmp_path.iterdir()) == []  # and no partial folder beside it
 
 
 @pytest.mark.parametrize("call,parts", [

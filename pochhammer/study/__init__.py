@@ -15,7 +15,7 @@ from .executors import DaskExecutor, SerialExecutor, make_executor
 from .models import (STIFFNESS_SOURCES, ModelProperties, long_wave_speed, model_stiffness,
                      model_velocities, properties_table)
 from .pipeline import run_study, theory_velocities
-from .report import OUTPUT_FILES, PROPERTY_COLUMNS, print_tables, write_outputs
+from .report import MARKER, OUTPUT_FILES, PROPERTY_COLUMNS, check_out_dir, print_tables, write_outputs
 from .results import (ModelResult, ModelVelocities, SearchPoint, SensitivityRow, StudyError,
                       StudyResult)
 from .search import rss_at, sensitivity_rows, spacing_search
@@ -26,5 +26,5 @@ __all__ = [
     "StudyError", "model_stiffness", "model_velocities", "properties_table", "ModelProperties",
     "long_wave_speed", "STIFFNESS_SOURCES", "spacing_search", "sensitivity_rows", "rss_at",
     "make_executor", "SerialExecutor", "DaskExecutor", "print_tables", "write_outputs",
-    "PROPERTY_COLUMNS", "OUTPUT_FILES",
+    "PROPERTY_COLUMNS", "OUTPUT_FILES", "check_out_dir", "MARKER",
 ]

@@ -23,7 +23,7 @@ from ..progress import Progress
 from .config import StudyConfig
 from .executors import make_executor
 from .models import model_stiffness, model_velocities
-from .report import print_tables, write_outputs
+from .report import check_out_dir, print_tables, write_outputs
 from .results import ModelResult, StudyResult
 from .search import sensitivity_rows, spacing_search
 
@@ -82,9 +82,11 @@ def _work_count(cfg: StudyConfig) -> int:
 
 
 def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
-              progress: bool | None = False, stream=None) -> StudyResult:
+              progress: bool | None = False, stream=None, overwrite: bool = False) -> StudyResult:
     """Run the study; print its tables to ``stream`` and write its files into ``out_dir``
-    (each only if given).
+    (each only if given). ``out_dir`` is checked before any work (see
+    :func:`pochhammer.study.check_out_dir`; ``overwrite`` lets it replace a folder that
+    holds other files).
 
     ``executor`` (``map``/``shutdown``) runs the models and the search grid; default a
     process pool, shut down at the end. ``progress``: a bar on stderr (True, or None for
@@ -121,5 +123,5 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
     if stream is not None:
         print_tables(result, stream)
     if out_dir is not None:
-        write_outputs(result, out_dir)
+        write_outputs(result, out_dir, overwrite=overwrite)
     return result

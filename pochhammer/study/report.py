@@ -1,10 +1,11 @@
 """The study's tables on a terminal and its files: study.json, properties.csv, rss.csv and
-the plots, written into a temporary folder and moved into place at the end."""
+the plots, written into a new folder that takes the output folder's place by one rename."""
 
 from __future__ import annotations
 
 import csv
 import json
+import os
 import shutil
 import tempfile
 from pathlib import Path
@@ -12,7 +13,11 @@ from pathlib import Path
 from .plots import write_plots
 from .results import StudyResult
 
-__all__ = ["print_tables", "write_outputs", "PROPERTY_COLUMNS", "OUTPUT_FILES"]
+__all__ = ["print_tables", "write_outputs", "check_out_dir", "PROPERTY_COLUMNS", "OUTPUT_FILES",
+           "MARKER"]
+
+#: The file by which an output folder says it was written by the study, and what else.
+MARKER = ".pochhammer-study"
 
 #: Columns of properties.csv (SI units: kg/m^3, N/m, Pa).
 PROPERTY_COLUMNS = ("spacing_over_radius", "stiffness_source", "particle_count", "particle_density",
@@ -71,22 +76,77 @@ def _write_csvs(result: StudyResult, data: dict, folder: Path) -> None:
                    + list(result.theory_group_velocity_m_s))
 
 
-def write_outputs(result: StudyResult, out_dir) -> Path:
-    """Write study.json, the CSVs and the plots into ``out_dir``; returns the folder.
+def _foreign_entries(out: Path) -> list:
+    """Entries of an existing output folder that an earlier study run did not write."""
+    names = {p.name for p in out.iterdir()}
+    marker = out / MARKER
+    ours = {MARKER}
+    if marker.is_file():
+        try:
+            ours |= set(json.loads(marker.read_text())["files"])
+        except (ValueError, KeyError, TypeError):
+            ours = set()
+    return sorted(names - ours) if names else []
 
-    Everything is written into a temporary folder inside ``out_dir`` first and moved into
-    place only when all of it exists, so a failure leaves no partial output.
+
+def check_out_dir(out_dir, *, overwrite: bool = False) -> Path:
+    """Refuse, before any work, an output folder the study cannot or may not write.
+
+    The folder may be new, empty, or hold an earlier run's outputs (listed in its
+    ``.pochhammer-study`` marker), which the new run replaces as a whole; a folder that
+    holds anything else is refused unless ``overwrite``.
     """
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=out, prefix=".partial-"))
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"out_dir={str(out)!r} exists and is not a folder")
+    parent = out.resolve().parent
+    if not parent.is_dir():
+        raise ValueError(f"out_dir={str(out)!r}: its parent folder {str(parent)!r} does not exist")
+    try:  # the run writes beside the folder and renames into it: that must be possible here
+        Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.probe-")).rmdir()
+    except OSError as exc:
+        raise ValueError(f"out_dir={str(out)!r}: cannot write in {str(parent)!r} ({exc.strerror})") from None
+    if out.is_dir():
+        foreign = _foreign_entries(out)
+        if foreign and not overwrite:
+            raise ValueError(f"out_dir={str(out)!r} holds {foreign[:3]}{' ...' if len(foreign) > 3 else ''}"
+                             " that pochhammer did not write; choose another folder, or replace "
+                             "the folder as a whole with overwrite=True (--overwrite)")
+    return out
+
+
+def write_outputs(result: StudyResult, out_dir, *, overwrite: bool = False) -> Path:
+    """Write study.json, the CSVs and the plots into ``out_dir``; returns the folder.
+
+    Everything is written into a new folder beside ``out_dir`` first; only when all of
+    it exists does that folder take ``out_dir``'s place, by one atomic rename (an earlier
+    run's folder is moved aside just before, and deleted after). A failure or an
+    interrupt leaves ``out_dir`` as it was: no partial output, no mix of two runs, no
+    stale files of an earlier run. See :func:`check_out_dir` for what may be replaced.
+    """
+    out = check_out_dir(out_dir, overwrite=overwrite)
+    parent = out.resolve().parent
+    tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.partial-"))
     try:
         data = result.to_dict()
         (tmp / "study.json").write_text(json.dumps(data, indent=1))
         _write_csvs(result, data, tmp)
         write_plots(result, tmp)
-        for p in tmp.iterdir():
-            shutil.move(str(p), out / p.name)
+        files = sorted(p.name for p in tmp.iterdir())
+        (tmp / MARKER).write_text(json.dumps({"written_by": "pochhammer reproduce",
+                                              "files": files}, indent=1))
+        if out.exists():
+            aside = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.old-"))
+            aside.rmdir()
+            os.rename(out, aside)
+            try:
+                os.rename(tmp, out)
+            except BaseException:
+                os.rename(aside, out)
+                raise
+            shutil.rmtree(aside, ignore_errors=True)
+        else:
+            os.rename(tmp, out)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return out

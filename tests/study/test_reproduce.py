@@ -61,7 +61,7 @@ def test_outputs_exist_and_hold_what_the_issue_names(short_run):
     result, out = short_run
     for name in ("study.json", "properties.csv", "rss.csv", "velocities.png", "signals.png", "pcc.png"):
         assert (out / name).stat().st_size > 0
-    assert not list(out.glob(".partial-*"))  # nothing half-written left behind
+    assert not list(out.parent.glob(f".{out.name}.*"))  # nothing half-written left beside it
     data = json.loads((out / "study.json").read_text())
     assert data == json.loads(json.dumps(result.to_dict()))  # the file is the typed result
     keys = {"spacing_over_radius", "particle_count", "particle_density", "contact_stiffness",
@@ -147,3 +147,32 @@ def test_dask_cluster_runs_the_models_when_installed():
             ex.shutdown()
     serial = st.run_study(cfg, None, executor=st.SerialExecutor())
     assert res.models[0].velocities.velocities_m_s == serial.models[0].velocities.velocities_m_s
+
+
+def test_output_folder_rules(tmp_path):
+    """A folder holding the user's own files is refused before any work unless
+    overwrite; a rerun replaces an earlier run's outputs as a whole (no stale file)."""
+    cfg = st.StudyConfig(spacings=(1.03,), frequencies=(80e3,), search=False, stiffness="calibrated")
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("my own")
+    with pytest.raises(ValueError, match=r"holds \['notes.txt'\] that pochhammer did not write"):
+        st.run_study(cfg, mine, executor=st.SerialExecutor())
+    assert (mine / "notes.txt").read_text() == "my own"
+    out = tmp_path / "out"
+    st.run_study(cfg, out, executor=st.SerialExecutor())
+    first = sorted(p.name for p in out.iterdir())
+    assert st.MARKER in first and "study.json" in first
+    (out / "stale.png").write_text("from an old version")  # not listed in the marker
+    with pytest.raises(ValueError, match="stale.png"):
+        st.run_study(cfg, out, executor=st.SerialExecutor())
+    (out / "stale.png").unlink()
+    (out / "rss_vs_spacing.png").write_text("an earlier run's plot")  # listed: replaced
+    marker = (out / st.MARKER).read_text().replace('"pcc.png"', '"pcc.png", "rss_vs_spacing.png"')
+    (out / st.MARKER).write_text(marker)
+    st.run_study(cfg, out, executor=st.SerialExecutor())
+    assert sorted(p.name for p in out.iterdir()) == first  # the earlier run's extra file is gone
+    st.run_study(cfg, mine, executor=st.SerialExecutor(), overwrite=True)
+    assert not (mine / "notes.txt").exists() and (mine / "study.json").is_file()
+    with pytest.raises(ValueError, match="cannot write"):
+        st.run_study(cfg, "/proc/x", executor=st.SerialExecutor())
