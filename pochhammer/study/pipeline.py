@@ -90,11 +90,13 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
 
     ``executor`` (``map``/``shutdown``) runs the models and the search grid; default a
     process pool, shut down at the end. ``progress``: a bar on stderr (True, or None for
-    "when stderr is a terminal"). Files are written into a temporary folder first and
-    moved into ``out_dir`` at the end, so a failed run leaves nothing partial behind.
+    "when stderr is a terminal"). Files are written into a new folder first, which takes
+    ``out_dir``'s place by one rename at the end, so a failed run leaves nothing partial.
     """
     if not isinstance(cfg, StudyConfig):
         raise ValueError(f"cfg={cfg!r} must be a pochhammer.study.StudyConfig")
+    if out_dir is not None:
+        check_out_dir(out_dir, overwrite=overwrite)  # before any work
     theory_cg = ph.group_velocity(cfg.rod, np.asarray(cfg.frequencies))
     tasks = [(cfg, s, src) for s in cfg.spacings for src in cfg.sources]
     own = executor is None
