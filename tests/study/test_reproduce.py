@@ -149,15 +149,19 @@ def test_dask_cluster_runs_the_models_when_installed():
     assert res.models[0].velocities.velocities_m_s == serial.models[0].velocities.velocities_m_s
 
 
-def test_output_folder_rules(tmp_path):
+def test_output_folder_rules(tmp_path, monkeypatch):
     """A folder holding the user's own files is refused before any work unless
     overwrite; a rerun replaces an earlier run's outputs as a whole (no stale file)."""
+    from pochhammer.study import pipeline
+
     cfg = st.StudyConfig(spacings=(1.03,), frequencies=(80e3,), search=False, stiffness="calibrated")
     mine = tmp_path / "mine"
     mine.mkdir()
     (mine / "notes.txt").write_text("my own")
-    with pytest.raises(ValueError, match=r"holds \['notes.txt'\] that pochhammer did not write"):
-        st.run_study(cfg, mine, executor=st.SerialExecutor())
+    with monkeypatch.context() as m:
+        m.setattr(pipeline, "_model_task", lambda args: pytest.fail("work began before the check"))
+        with pytest.raises(ValueError, match=r"holds \['notes.txt'\] that pochhammer did not write"):
+            st.run_study(cfg, mine, executor=st.SerialExecutor())
     assert (mine / "notes.txt").read_text() == "my own"
     out = tmp_path / "out"
     st.run_study(cfg, out, executor=st.SerialExecutor())
