@@ -6,6 +6,7 @@ All tolerances are named module-level defaults (dimensionless unless said otherw
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 
 import mpmath
@@ -226,15 +227,21 @@ def mp_determinant(x, w, r, ctx=None):
     return combine(x, w, r, *fa, *fb)
 
 
+_MP_LOCAL = threading.local()
+
+
 def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
                tol: float | None = None):
     """Newton in x at fixed w at ``dps`` digits, until a step is below ``tol`` relative
     (default 10^(3 - dps)). Returns (x, dw/dx, converged, residual).
 
-    It works in a private mpmath context, so the precision of mpmath's global context,
+    It works in a private mpmath context of this thread's own (made once per thread:
+    making one costs more than a polish), so the precision of mpmath's global context,
     which other threads may be using, is never changed.
     """
-    ctx = mpmath.MPContext()
+    ctx = getattr(_MP_LOCAL, "ctx", None)
+    if ctx is None:
+        ctx = _MP_LOCAL.ctx = mpmath.MPContext()
     ctx.dps = dps
     xm, wm, rm = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
     tol = ctx.mpf(10) ** (-dps + 3) if tol is None else ctx.mpf(tol)

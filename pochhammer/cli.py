@@ -295,20 +295,22 @@ def _first_line(exc: BaseException) -> str:
 
 def main(argv=None) -> int:
     """Entry point of the ``pochhammer`` command."""
-    parser = _build_parser()
-    args = parser.parse_args(argv)
+    command = "pochhammer"
     try:
+        parser = _build_parser()
+        args = parser.parse_args(argv)
+        command = f"pochhammer {args.command}"
         return args.func(args)
     except KeyboardInterrupt:
-        print(f"pochhammer {args.command}: interrupted", file=sys.stderr)
+        print(f"{command}: interrupted", file=sys.stderr)
         return 130
     except _package_errors() as exc:
-        print(f"pochhammer {args.command}: error: {_first_line(exc)}", file=sys.stderr)
+        print(f"{command}: error: {_first_line(exc)}", file=sys.stderr)
         return 2
     except Exception as exc:  # a bug, not the user's error: say so, never as status 2
         if os.environ.get("POCHHAMMER_TRACEBACK"):
             raise
-        print(f"pochhammer {args.command}: internal error ({type(exc).__name__}: {_first_line(exc)});"
+        print(f"{command}: internal error ({type(exc).__name__}: {_first_line(exc)});"
               " this is a bug, please report it (POCHHAMMER_TRACEBACK=1 shows the traceback)",
               file=sys.stderr)
         return 1

@@ -157,3 +157,22 @@ def test_cli_refuses_before_any_work_in_one_line(args, part):
                        timeout=120)  # refused early: well before this
     lines = p.stderr.strip().splitlines()
     assert p.returncode == 2 and len(lines) == 1 and part in lines[0], p.stderr
+
+
+def test_ctrl_c_during_reproduce_is_one_line_status_130_and_writes_nothing(tmp_path):
+    """Ctrl-C during reproduce printed a 40-line traceback."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    p = subprocess.Popen([sys.executable, "-m", "pochhammer", "reproduce", "--out", str(tmp_path / "out")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    time.sleep(3.0)  # inside the study's work (it runs 10 s or more)
+    os.killpg(p.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 130 and err.strip().splitlines() == ["pochhammer reproduce: interrupted"]
+    assert list(tmp_path.iterdir()) == []  # nothing written, nothing half-written
