@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 from concurrent.futures import ProcessPoolExecutor
 
 __all__ = ["SerialExecutor", "DaskExecutor", "make_executor"]
@@ -35,10 +36,17 @@ class DaskExecutor:
         self.client.close()
 
 
+def _worker_ignores_ctrl_c():
+    # Ctrl-C reaches the whole process group: the parent stops the run and shuts the pool
+    # down; a worker that took the signal too would print a traceback of its own
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def make_executor(scheduler: str | None = None, *, workers: int | None = None):
-    """An executor (``map``, ``shutdown``): a process pool, or a Dask cluster when a
-    scheduler address is given (needs the optional extra ``pochhammer[distributed]``).
-    The caller shuts it down."""
+    """An executor (``map``, ``shutdown``): a process pool (whose workers leave Ctrl-C to
+    the parent), or a Dask cluster when a scheduler address is given (needs the optional
+    extra ``pochhammer[distributed]``). The caller shuts it down."""
     if scheduler:
         return DaskExecutor(scheduler)
-    return ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1)
+    return ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1,
+                               initializer=_worker_ignores_ctrl_c)

@@ -117,6 +117,11 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
                 calibrated = {m.spacing_over_radius: m.contact_stiffness for m in models
                               if m.stiffness_source == "calibrated"}
                 sensitivity = sensitivity_rows(cfg, theory_cg, calibrated, prog)
+        except BaseException:
+            if own:  # interrupted or failed: drop the queued work, do not wait for it
+                ex.shutdown(wait=True, cancel_futures=True)
+                own = False
+            raise
         finally:
             if own:
                 ex.shutdown()
