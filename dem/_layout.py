@@ -45,8 +45,8 @@ class KernelInputs:
     flags: np.ndarray = field(init=False)
     params: np.ndarray = field(init=False)
     imposed: np.ndarray = field(init=False)
-    driven: list = field(init=False, default_factory=list)     # particle indices
-    driven_velocity: list = field(init=False, default_factory=list)  # (steps + 1,) arrays
+    driven: list = field(init=False)           # indices of the driven particles
+    driven_velocity: list = field(init=False)  # their (steps + 1,) axial velocities
 
     def __post_init__(self):
         self.flags = np.zeros(N_FLAGS, dtype=np.bool_)

@@ -327,9 +327,8 @@ def _with_series(r: float, w: np.ndarray, tiny: np.ndarray, options: dict) -> Ro
     q = np.flatnonzero(tiny)
     n = q.size
     if tiny.all():
-        parts = Roots(q, np.ones(n, dtype=np.int64), x, wt, slope, np.ones(n, dtype=bool),
-                      np.zeros(n), np.zeros(1), np.full(n, "", dtype=object))
-        return parts
+        return Roots(q, np.ones(n, dtype=np.int64), x, wt, slope, np.ones(n, dtype=bool),
+                     np.zeros(n), np.zeros(1), np.full(n, "", dtype=object))
     rest = np.flatnonzero(~tiny)
     other = solve_roots(r, w[rest], **options)
     query = np.concatenate([rest[other.query], q])
