@@ -6,8 +6,6 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 
-import numpy as np
-
 from .checks import require_in_open_interval, require_positive
 
 __all__ = ["Rod", "rayleigh_speed_ratio", "speed_ratio_squared", "poisson_ratio_of"]
@@ -86,9 +84,7 @@ class Rod:
                            require_in_open_interval("poisson_ratio", self.poisson_ratio, -1.0, 0.5))
         # every derived speed must be a positive finite double (E / rho can overflow or
         # underflow even when E and rho are fine on their own)
-        with np.errstate(all="ignore"):
-            speeds = {"c_s": self.c_s, "c_p": self.c_p, "c_bar": self.c_bar}
-        for name, v in speeds.items():
+        for name, v in (("c_s", self.c_s), ("c_p", self.c_p), ("c_bar", self.c_bar)):
             if not (math.isfinite(v) and v > 0.0):
                 raise ValueError(f"youngs_modulus={self.youngs_modulus!r} Pa and density="
                                  f"{self.density!r} kg/m^3 give {name} = {v!r} m/s; their ratio "

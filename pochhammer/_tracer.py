@@ -116,6 +116,14 @@ def cutoffs_dimensionless(r: float, w_limit: float) -> np.ndarray:
     return np.sort(np.concatenate([fam_beta, _cutoff_family_alpha(r, w_limit)]))
 
 
+def _branch_estimate(r: float, w_max: float) -> tuple:
+    """(branches traced, initial samples per branch) for frequencies up to w_max: the
+    cutoffs of both k = 0 families are about pi / 1 and pi / sqrt(r) apart in w. The
+    sample count is the continuation's first storage size (``_trace``)."""
+    w_inc = INCLUDE_FACTOR * w_max + 1.0
+    return int(w_inc * (1.0 + math.sqrt(r)) / math.pi) + 3, 4096 + int(200 * w_inc)
+
+
 @dataclass(frozen=True)
 class _Branches:
     """Traced branches as monotone node sets (dimensionless)."""
@@ -156,7 +164,7 @@ def _trace(r: float, w_max: float, *, rtol: float):
     # [0, w_drop] well before x_cap; reaching it is reported as a failure, not hidden.
     x_cap = 2.0 * w_inc / 0.7 + 2.0
     tab = bessel_table(1.5 * max(x_cap, w_inc) + 4.0)
-    cap = 4096 + int(200 * w_inc)
+    _, cap = _branch_estimate(r, w_max)
     for _ in range(6):
         if 16.0 * cap * w_start.size > MEMORY_LIMIT:
             raise TracerError(f"tracing {w_start.size} branches to omega a/c_s = {w_max:.6g} "
@@ -295,13 +303,6 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
     mode[order[1:][same]] += 1
     return (query, mode, x, slope, np.concatenate([conv, np.ones(w.size, dtype=bool)]),
             np.concatenate([res, np.zeros(w.size)]))
-
-
-def _branch_estimate(r: float, w_max: float) -> tuple:
-    """(branches traced, initial samples per branch) for frequencies up to w_max: the
-    cutoffs of both k = 0 families are about pi / 1 and pi / sqrt(r) apart in w."""
-    w_inc = INCLUDE_FACTOR * w_max + 1.0
-    return int(w_inc * (1.0 + math.sqrt(r)) / math.pi) + 3, 4096 + int(200 * w_inc)
 
 
 def _check_memory(r: float, w: np.ndarray) -> None:

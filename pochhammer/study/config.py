@@ -21,10 +21,6 @@ THEORY_DT = 2e-7
 THEORY_NYQUIST_FACTOR = 4.0
 
 
-def _count(name: str, value, minimum: int) -> int:
-    return require_integer(name, value, minimum=minimum)
-
-
 def _floats(name: str, values, *, allow_empty: bool = False) -> tuple:
     try:
         out = tuple(require_finite(name, v) for v in values)
@@ -128,7 +124,7 @@ class StudyConfig:
         if duration <= 10 * dt:
             raise ValueError(f"duration={duration!r} s must be longer than 10 dt = {10 * dt!r} s")
         put("duration", duration)
-        put("cycles", _count("cycles", self.cycles, 1))
+        put("cycles", require_integer("cycles", self.cycles, minimum=1))
         if not isinstance(self.search, bool):
             raise ValueError(f"search={self.search!r} must be True or False")
         tdt = require_positive("theory_dt", self.theory_dt)
@@ -153,8 +149,8 @@ class StudyConfig:
         if not 0 < a < b < 2:
             raise ValueError(f"search_bracket={self.search_bracket!r} must satisfy 0 < low < high < 2")
         put("search_bracket", (a, b))
-        put("search_points", _count("search_points", self.search_points, 3))
-        put("golden_steps", _count("golden_steps", self.golden_steps, 0))
+        put("search_points", require_integer("search_points", self.search_points, minimum=3))
+        put("golden_steps", require_integer("golden_steps", self.golden_steps, minimum=0))
         sens = _floats("sensitivity", self.sensitivity, allow_empty=True)
         for x in sens:
             if not x > -1:
