@@ -17,6 +17,7 @@ import numba
 import numpy as np
 
 from ._determinant import bessel_set_numpy
+from ._flexural import g_set_numpy
 
 __all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval"]
 
@@ -25,17 +26,18 @@ PIECE_WIDTH = 2.0
 #: Polynomial degree on each piece.
 CHEB_DEGREE = 18
 
-_CACHE: dict[int, np.ndarray] = {}
+_CACHE: dict[tuple, np.ndarray] = {}
 
 
-def bessel_table(s_max: float) -> np.ndarray:
+def bessel_table(s_max: float, order: int = 0) -> np.ndarray:
     """Coefficients covering ``0 <= s <= s_max``: shape (2, 3, pieces, degree + 1).
 
     Axis 0 is the oscillatory set (J) and the modified, scaled set (I); axis 1 is
-    f0, f1, f2. Tables are cached by their piece count, rounded up to a power of two.
+    g_m, g_{m+1}, g_{m+2} for ``order`` m (for m = 0 the longitudinal set f0, f1, f2).
+    Tables are cached by order and piece count, rounded up to a power of two.
     """
     pieces = max(8, 1 << math.ceil(math.log2(max(s_max, 1.0) / PIECE_WIDTH + 1)))
-    if pieces not in _CACHE:
+    if (order, pieces) not in _CACHE:
         n = CHEB_DEGREE + 1
         k = np.arange(n)
         t = np.cos(np.pi * (k + 0.5) / n)  # Chebyshev points of the first kind
@@ -46,11 +48,12 @@ def bessel_table(s_max: float) -> np.ndarray:
         basis[0] *= 0.5
         tab = np.empty((2, 3, pieces, n))
         for kind, sign in enumerate((1.0, -1.0)):
-            vals = bessel_set_numpy(sign * s * s)[:3]
+            z = sign * s * s
+            vals = bessel_set_numpy(z)[:3] if order == 0 else g_set_numpy(z, order)[:3]
             for m in range(3):
                 tab[kind, m] = vals[m] @ basis.T
-        _CACHE[pieces] = tab
-    return _CACHE[pieces]
+        _CACHE[(order, pieces)] = tab
+    return _CACHE[(order, pieces)]
 
 
 @numba.njit(cache=True)

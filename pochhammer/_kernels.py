@@ -22,6 +22,7 @@ import numpy as np
 
 from ._bessel_table import table_eval
 from ._determinant import combine, combine_nu0
+from ._flexural import combine_flexural
 
 STATUS_OK = 0
 STATUS_CAPACITY = 1       # more continuation steps were needed than storage allowed
@@ -30,9 +31,14 @@ STATUS_RUNAWAY = 3        # a branch never left the frequency window
 
 FORM_GENERAL = 0  # the bracket of Eq. (1) as in _determinant.combine
 FORM_NU0 = 1      # nu = 0: the plane-wave factor removed (_determinant.combine_nu0)
+#: F(m,n) of the solid rod (_flexural.combine_flexural) is form FORM_FLEXURAL + m, with a
+#: table of g_m, g_{m+1}, g_{m+2} (one integer carries both, so every kernel keeps its
+#: signature).
+FORM_FLEXURAL = 16
 
 _combine = numba.njit(cache=True)(combine)
 _combine_nu0 = numba.njit(cache=True)(combine_nu0)
+_combine_flexural = numba.njit(cache=True)(combine_flexural)
 
 
 @numba.njit(cache=True)
@@ -41,6 +47,8 @@ def det3(x, w, r, form, tab):
     X = x * x
     f0a, f1a, f2a, _ = table_eval(r * w * w - X, tab)
     f0b, f1b, f2b, _ = table_eval(w * w - X, tab)
+    if form >= FORM_FLEXURAL:
+        return _combine_flexural(x, w, r, float(form - FORM_FLEXURAL), f0a, f1a, f2a, f0b, f1b, f2b)
     if form == FORM_NU0:
         return _combine_nu0(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
     return _combine(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
@@ -76,8 +84,25 @@ def newton_w(x, w0, r, form, tab, tol, maxit):
 
 
 @numba.njit(cache=True)
-def trace(r, form, w_start, slope_start, w_drop, h_init, h_max, h_min, pred_tol, gap_frac,
-          newton_tol, maxit, cap, x_cap, tab):
+def _hermite(x, x0, x1, w0, w1, s0, s1):
+    """Cubic Hermite interpolant on [x0, x1] and its derivative at x."""
+    h = x1 - x0
+    t = (x - x0) / h
+    t2 = t * t
+    t3 = t2 * t
+    h00 = 2 * t3 - 3 * t2 + 1
+    h10 = t3 - 2 * t2 + t
+    h01 = -2 * t3 + 3 * t2
+    h11 = t3 - t2
+    val = h00 * w0 + h10 * h * s0 + h01 * w1 + h11 * h * s1
+    d = ((6 * t2 - 6 * t) * w0 + (3 * t2 - 4 * t + 1) * h * s0
+         + (-6 * t2 + 6 * t) * w1 + (3 * t2 - 2 * t) * h * s1) / h
+    return val, d
+
+
+@numba.njit(cache=True)
+def trace(r, form, w_start, slope_start, curv_start, pre_x, pre_w, pre_s, w_drop, h_init, h_max,
+          h_min, pred_tol, gap_frac, newton_tol, maxit, cap, x_cap, tab):
     """Trace all branches together (lock-step in x) from their cutoffs at x = 0.
 
     A step is accepted only when, for every active branch, Newton converged, the
@@ -87,6 +112,10 @@ def trace(r, form, w_start, slope_start, w_drop, h_init, h_max, h_min, pred_tol,
     and the branch below it are above ``w_drop`` and rising (branches above it are then
     above it too); the lowest such branch stays as a guard for the one below.
 
+    Up to ``x = pre_x[-1]`` branch 0 is not solved but interpolated (cubic Hermite) from
+    the given nodes ``(pre_x, pre_w, pre_s)`` (empty: not used): F(1,1) near the origin,
+    where the double-precision determinant is too noisy, comes from mpmath.
+
     Returns (status, count, xs, W, S, end): samples ``xs[:count]``; for branch b the
     values ``W[:end[b], b]`` and slopes ``S[:end[b], b]`` (dw/dx).
     """
@@ -95,7 +124,7 @@ def trace(r, form, w_start, slope_start, w_drop, h_init, h_max, h_min, pred_tol,
     W = np.full((cap, nb), np.nan)
     S = np.full((cap, nb), np.nan)
     end = np.zeros(nb, dtype=np.int64)
-    curv = np.zeros(nb)
+    curv = curv_start.copy()  # d2w/dx2 of the predictor (nonzero only for F(1,1) at the origin)
     wpred = np.empty(nb)
     wnew = np.empty(nb)
     snew = np.empty(nb)
@@ -121,7 +150,14 @@ def trace(r, form, w_start, slope_start, w_drop, h_init, h_max, h_min, pred_tol,
         for b in range(nact):
             wp = W[j, b] + S[j, b] * h + 0.5 * curv[b] * h * h
             wpred[b] = wp
-            wn, conv, sn, _ = newton_w(xn, wp, r, form, tab, newton_tol, maxit)
+            if b == 0 and pre_x.shape[0] > 1 and xn <= pre_x[-1]:
+                i = min(np.searchsorted(pre_x, xn) - 1, pre_x.shape[0] - 2)
+                i = max(i, 0)
+                wn, sn = _hermite(xn, pre_x[i], pre_x[i + 1], pre_w[i], pre_w[i + 1],
+                                  pre_s[i], pre_s[i + 1])
+                conv = True
+            else:
+                wn, conv, sn, _ = newton_w(xn, wp, r, form, tab, newton_tol, maxit)
             if not conv:
                 ok = False
                 break
@@ -135,7 +171,9 @@ def trace(r, form, w_start, slope_start, w_drop, h_init, h_max, h_min, pred_tol,
                     gap = min(gap, wnew[b] - wnew[b - 1])
                 if b < nact - 1:
                     gap = min(gap, wnew[b + 1] - wnew[b])
-                if gap <= 0.0 or abs(wnew[b] - wpred[b]) > gap_frac * gap:
+                # every branch has w > 0 for k > 0; D is even in w, so Newton can land on
+                # the mirror -w of a root (F(1,1) near the origin)
+                if gap <= 0.0 or wnew[b] <= 0.0 or abs(wnew[b] - wpred[b]) > gap_frac * gap:
                     ok = False
                     break
         if not ok or err > 1.0:
@@ -167,23 +205,6 @@ def trace(r, form, w_start, slope_start, w_drop, h_init, h_max, h_min, pred_tol,
     for b in range(nact):
         end[b] = j + 1
     return status, j + 1, xs, W, S, end
-
-
-@numba.njit(cache=True)
-def _hermite(x, x0, x1, w0, w1, s0, s1):
-    """Cubic Hermite interpolant on [x0, x1] and its derivative at x."""
-    h = x1 - x0
-    t = (x - x0) / h
-    t2 = t * t
-    t3 = t2 * t
-    h00 = 2 * t3 - 3 * t2 + 1
-    h10 = t3 - 2 * t2 + t
-    h01 = -2 * t3 + 3 * t2
-    h11 = t3 - t2
-    val = h00 * w0 + h10 * h * s0 + h01 * w1 + h11 * h * s1
-    d = ((6 * t2 - 6 * t) * w0 + (3 * t2 - 4 * t + 1) * h * s0
-         + (-6 * t2 + 6 * t) * w1 + (3 * t2 - 2 * t) * h * s1) / h
-    return val, d
 
 
 @numba.njit(cache=True)
@@ -290,7 +311,8 @@ def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_to
         wb, c2, sb, _ = _branch_w(x, x0, x1, w0, w1, s0, s1, r, form, tab, newton_tol, maxit)
         if c2 and abs(wb - wt) <= 1e3 * newton_tol * max(1.0, wt):
             D, Dx, Dw = det3(x, wt, r, form, tab)
-            return x, -Dx / Dw, True, _backward_error(x, wt, D, Dx, Dw)
+            if Dw != 0.0:
+                return x, -Dx / Dw, True, _backward_error(x, wt, D, Dx, Dw)
     # robust path: safeguarded Newton on g(x) = w_branch(x) - wt
     a, b = x0, x1
     ga = w0 - wt
@@ -317,6 +339,8 @@ def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_to
             break
         x = xn
     D, Dx, Dw = det3(x, wt, r, form, tab)
+    if Dw == 0.0:  # underflow: no slope, so no root to report
+        return x, math.nan, False, math.inf
     return x, -Dx / Dw, conv, _backward_error(x, wt, D, Dx, Dw)
 
 

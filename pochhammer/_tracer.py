@@ -5,6 +5,7 @@ All tolerances are named module-level defaults (dimensionless unless said otherw
 
 from __future__ import annotations
 
+import functools
 import math
 import threading
 from dataclasses import dataclass
@@ -17,6 +18,7 @@ from scipy.optimize import brentq
 from . import _kernels as K
 from ._bessel_table import bessel_table
 from ._determinant import combine
+from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
 from .progress import Progress
 from ._rod import poisson_ratio_of
 from .checks import as_float_array, require_integer, require_positive
@@ -63,11 +65,15 @@ BACKWARD_TOL = 1e-10
 #: every step (about 16 bytes x steps x branches, growing as (omega a/c_s)^2) plus the
 #: roots. A call whose estimate exceeds it is refused up front with the numbers.
 MEMORY_LIMIT = 2 * 2**30
-#: At w = omega a / c_s below this only L(0,1) exists and the products of the
-#: determinant's terms (x^2 w^2 ~ w^4) would underflow; the root there is the
-#: Rayleigh-Love series x = w / (c_0/c_s (1 - nu^2 x^2 / 4)), whose O(x^4) remainder is
-#: below 1e-200 relative (the continuation is accurate to 1e-14 down to w = 1e-80).
+#: At w = omega a / c_s below this only L(0,1) (or F(1,1)) exists and the products of
+#: the determinant's terms (x^2 w^2 ~ w^4) would underflow; the root there is the
+#: Euler-Bernoulli series for F(1,1) (_f11_low), and for L(0,1) the Rayleigh-Love
+#: series x = w / (c_0/c_s (1 - nu^2 x^2 / 4)), whose O(x^4) remainder is below 1e-200
+#: relative (the continuation is accurate to 1e-14 down to w = 1e-80).
 W_SERIES = 1e-60
+#: F(1,1) where x = k a is below this: the Euler-Bernoulli-Hutchinson series, exact to
+#: double precision (its remainder is O(x^4) relative to w).
+X_SERIES_FLEXURAL = 1e-5
 #: A double-precision root that did not meet rtol but whose backward error is below
 #: RESCUE_BACKWARD (so it is near a root, held back by rounding noise) is polished at
 #: RESCUE_DPS digits in mpmath before it is flagged.
@@ -116,12 +122,14 @@ def cutoffs_dimensionless(r: float, w_limit: float) -> np.ndarray:
     return np.sort(np.concatenate([fam_beta, _cutoff_family_alpha(r, w_limit)]))
 
 
-def _branch_estimate(r: float, w_max: float) -> tuple:
+def _branch_estimate(r: float, w_max: float, order: int = 0) -> tuple:
     """(branches traced, initial samples per branch) for frequencies up to w_max: the
-    cutoffs of both k = 0 families are about pi / 1 and pi / sqrt(r) apart in w. The
+    cutoffs of both k = 0 families are about pi / 1 and pi / sqrt(r) apart in w (for
+    F(m,n) the plane-strain factor holds two interlaced families, so one more pi). The
     sample count is the continuation's first storage size (``_trace``)."""
     w_inc = INCLUDE_FACTOR * w_max + 1.0
-    return int(w_inc * (1.0 + math.sqrt(r)) / math.pi) + 3, 4096 + int(200 * w_inc)
+    per_pi = 1.0 + math.sqrt(r) + (1.0 if order > 0 else 0.0)
+    return int(w_inc * per_pi / math.pi) + 3 + order // 2, 4096 + int(200 * w_inc)
 
 
 @dataclass(frozen=True)
@@ -137,40 +145,140 @@ class _Branches:
     cutoffs: np.ndarray  # w at x = 0 of every traced branch (0 for L(0,1))
 
 
-def _form(r: float) -> int:
-    """nu = 0 exactly (r = 1/2) has an exact plane-wave factor that crosses every branch."""
+def _form(r: float, order: int = 0) -> int:
+    """The kernel's determinant: F(m,n) for order m >= 1; for L(0,n), nu = 0 exactly
+    (r = 1/2) has an exact plane-wave factor that crosses every branch."""
+    if order > 0:
+        return K.FORM_FLEXURAL + order
     return K.FORM_NU0 if r == 0.5 else K.FORM_GENERAL
 
 
-def _trace(r: float, w_max: float, *, rtol: float):
+#: F(1,1): the double-precision determinant is trusted from the x = k a where its
+#: sensitivity to rounding of its Bessel values, relative to |w D_w| at the root,
+#: falls below this (measured at run time, :func:`_f11_start`).
+F11_NOISE_TARGET = 1e-13
+#: mpmath nodes of F(1,1): this many, geometric from k a = 1e-4 to F11_X_MAX.
+F11_NODES = 48
+F11_X_MAX = 8.0
+
+
+def _f11_noise(r: float, x: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Relative change of the F(1,1) root in w that rounding its Bessel values by one
+    unit (2.2e-16, eight fixed sign patterns) causes, at the roots (x, w)."""
+    from ._flexural import g_set_numpy
+
+    ga = g_set_numpy(r * w * w - x * x, 1)[:3]
+    gb = g_set_numpy(w * w - x * x, 1)[:3]
+    D, _, Dw = combine_flexural(x, w, r, 1.0, *ga, *gb)
+    signs = np.random.default_rng(12345).choice([-1.0, 1.0], size=(8, 6))
+    noise = np.zeros_like(x)
+    for sg in signs:
+        pa = [g * (1.0 + s_ * 2.2e-16) for g, s_ in zip(ga, sg[:3])]
+        pb = [g * (1.0 + s_ * 2.2e-16) for g, s_ in zip(gb, sg[3:])]
+        noise = np.maximum(noise, np.abs(combine_flexural(x, w, r, 1.0, *pa, *pb)[0] - D))
+    return noise / np.abs(w * Dw)
+
+
+def _mp_w(x: float, w0: float, r: float, dps: int, order: int, maxiter: int = MAX_ITER):
+    """Newton in w at fixed x at ``dps`` digits, to 1e-25 relative: (w, dw/dx, converged)."""
+    ctx = getattr(_MP_LOCAL, "ctx", None)
+    if ctx is None:
+        ctx = _MP_LOCAL.ctx = mpmath.MPContext()
+    ctx.dps = dps
+    xm, wm, rm = ctx.mpf(x), ctx.mpf(w0), ctx.mpf(r)
+    tol = ctx.mpf(10) ** -25
+    for _ in range(maxiter):
+        D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order)
+        step = D / Dw
+        wm -= step
+        if abs(step) <= tol * abs(wm):
+            D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order)
+            return float(wm), float(-Dx / Dw), wm > 0
+    return float(wm), math.nan, False
+
+
+@functools.lru_cache(maxsize=64)
+def _f11_start(r: float):
+    """F(1,1) from the origin to x_d, where the double determinant becomes trustworthy
+    (its noise at the roots below F11_NOISE_TARGET): nodes (x, w, dw/dx) solved in
+    mpmath on a geometric grid up to F11_X_MAX, the origin first."""
     nu = poisson_ratio_of(r)
-    form = _form(r)
+    c0 = math.sqrt(2.0 * (1.0 + nu))
+    xs = np.geomspace(1e-4, F11_X_MAX, F11_NODES)
+    ws, ss = [], []
+    # each guess extrapolates the local power law w ~ x^p (p = 2 at the origin, where
+    # Euler-Bernoulli is exact); the digits cover the noise near the origin
+    w_guess, p = 0.5 * c0 * xs[0] ** 2, 2.0
+    dps = RESCUE_DPS + 20
+    for j, xi in enumerate(xs):
+        if j > 0:
+            w_guess = ws[-1] * (xi / xs[j - 1]) ** p
+        wi, si, ok = _mp_w(float(xi), w_guess, r, dps, 1)
+        if not ok:
+            raise TracerError(f"F(1,1) at nu = {nu:.6g}: its mpmath start did not converge at k a = {xi:.6g}")
+        ws.append(wi)
+        ss.append(si)
+        p = xi * si / wi
+    ws, ss = np.asarray(ws), np.asarray(ss)
+    ok = _f11_noise(r, xs, ws) <= F11_NOISE_TARGET
+    # the noise falls as about x^-3 but dips at isolated points: ask for 4 good in a row
+    good = np.flatnonzero(np.convolve(ok, np.ones(4), "valid") == 4)
+    if not good.size:
+        raise TracerError(f"F(1,1) at nu = {nu:.6g}: the double-precision determinant is too noisy "
+                          f"up to k a = {F11_X_MAX:g}")
+    keep = good[0] + 1
+    return (np.concatenate([[0.0], xs[:keep]]), np.concatenate([[0.0], ws[:keep]]),
+            np.concatenate([[0.0], ss[:keep]]))
+
+
+def _trace(r: float, w_max: float, *, rtol: float, order: int = 0):
+    nu = poisson_ratio_of(r)
+    form = _form(r, order)
     w_inc = INCLUDE_FACTOR * w_max + 1.0
-    cut = cutoffs_dimensionless(r, w_inc)
-    if form == K.FORM_NU0:
+    curv_start = None
+    pre = (np.empty(0), np.empty(0), np.empty(0))
+    if order == 1:
+        pre = _f11_start(r)
+    if order > 0:
+        cut = cutoffs_flexural(r, order, w_inc)[0]
+        w_start = np.concatenate([[0.0], cut]) if order == 1 else cut
+        slope_start = np.zeros_like(w_start)  # D is even in x: every branch leaves k = 0 flat
+        curv_start = np.zeros_like(w_start)
+        if order == 1:
+            # F(1,1) leaves the origin as Euler-Bernoulli bending, w = (c_0/c_s) x^2 / 2
+            curv_start[0] = math.sqrt(2.0 * (1.0 + nu))
+    elif form == K.FORM_NU0:
+        cut = cutoffs_dimensionless(r, w_inc)
         # the branch through the origin is the plane-wave line, handled in closed form
         w_start = cut
         slope_start = np.zeros_like(w_start)
     else:
+        cut = cutoffs_dimensionless(r, w_inc)
         w_start = np.concatenate([[0.0], cut])
         slope_start = np.zeros_like(w_start)
         slope_start[0] = math.sqrt(2.0 * (1.0 + nu))  # c_0/c_s: L(0,1) leaves the origin at c_0
+    if curv_start is None:
+        curv_start = np.zeros_like(w_start)
+    all_cut = np.concatenate([[0.0], cut]) if order <= 1 else cut
     if w_start.size == 0:  # nu = 0 below the first cutoff: only the plane-wave line
         empty = np.empty(0)
         return _Branches(r, w_max, empty, empty, empty, np.zeros(1, dtype=np.int64),
-                         np.concatenate([[0.0], cut])), bessel_table(1.0)
+                         all_cut), bessel_table(1.0, order)
     w_drop = w_max * (1.0 + 1e-12) + 1e-12
     # L(0,1) phase speed stays above ~0.8 c_R >= 0.7 c_s, so every branch has left
     # [0, w_drop] well before x_cap; reaching it is reported as a failure, not hidden.
+    # F(1,1) is slower at low frequency (w ~ (c_0/c_s) x^2 / 2): room for 2.5 x that.
     x_cap = 2.0 * w_inc / 0.7 + 2.0
-    tab = bessel_table(1.5 * max(x_cap, w_inc) + 4.0)
-    _, cap = _branch_estimate(r, w_max)
+    if order > 0:
+        x_cap += 2.5 * math.sqrt(2.0 * w_inc / math.sqrt(2.0 * (1.0 + nu)))
+    tab = bessel_table(1.5 * max(x_cap, w_inc) + 4.0, order)
+    _, cap = _branch_estimate(r, w_max, order)
     for _ in range(6):
         if 16.0 * cap * w_start.size > MEMORY_LIMIT:
             raise TracerError(f"tracing {w_start.size} branches to omega a/c_s = {w_max:.6g} "
                               f"would need more than MEMORY_LIMIT = {MEMORY_LIMIT / 2**30:.3g} GiB")
         status, count, xs, W, S, end = K.trace(
-            r, form, w_start, slope_start, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
+            r, form, w_start, slope_start, curv_start, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
             GAP_FRACTION, NEWTON_TOL, MAX_ITER, cap, x_cap, tab)
         if status != K.STATUS_CAPACITY:
             break
@@ -192,7 +300,7 @@ def _trace(r: float, w_max: float, *, rtol: float):
         ns.append(bs)
         starts.append(starts[-1] + bx.size)
     return _Branches(r, w_max, np.concatenate(nx), np.concatenate(nw), np.concatenate(ns),
-                     np.asarray(starts, dtype=np.int64), np.concatenate([[0.0], cut])), tab
+                     np.asarray(starts, dtype=np.int64), all_cut), tab
 
 
 @dataclass(frozen=True)
@@ -226,10 +334,14 @@ def _mp_bessel_set(ctx, z):
     return ctx.besseli(0, s), ctx.besseli(1, s) / s, ctx.besseli(2, s) / (s * s)
 
 
-def mp_determinant(x, w, r, ctx=None):
-    """(D, D_x, D_w) unscaled, in the mpmath context ``ctx`` (default: mpmath's own)."""
+def mp_determinant(x, w, r, ctx=None, order: int = 0):
+    """(D, D_x, D_w) unscaled, in the mpmath context ``ctx`` (default: mpmath's own):
+    L(0,n) for ``order`` 0, F(order,n) otherwise."""
     ctx = mpmath.mp if ctx is None else ctx
     x, w, r = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
+    if order > 0:
+        return combine_flexural(x, w, r, order, *mp_g_set(ctx, r * w * w - x * x, order),
+                                *mp_g_set(ctx, w * w - x * x, order))
     fa = _mp_bessel_set(ctx, r * w * w - x * x)
     fb = _mp_bessel_set(ctx, w * w - x * x)
     return combine(x, w, r, *fa, *fb)
@@ -239,9 +351,10 @@ _MP_LOCAL = threading.local()
 
 
 def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
-               tol: float | None = None):
+               tol: float | None = None, order: int = 0, max_shift: float = MPMATH_MAX_SHIFT):
     """Newton in x at fixed w at ``dps`` digits, until a step is below ``tol`` relative
-    (default 10^(3 - dps)). Returns (x, dw/dx, converged, residual).
+    (default 10^(3 - dps)). Returns (x, dw/dx, converged, residual); a root that moved
+    by more than ``max_shift`` (relative) from x, or to x <= 0, has not converged.
 
     It works in a private mpmath context of this thread's own (made once per thread:
     making one costs more than a polish), so the precision of mpmath's global context,
@@ -255,7 +368,7 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
     tol = ctx.mpf(10) ** (-dps + 3) if tol is None else ctx.mpf(tol)
     ok = False
     for _ in range(maxiter):
-        D, Dx, Dw = mp_determinant(xm, wm, rm, ctx)
+        D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order)
         if Dx == 0:
             break
         step = D / Dx
@@ -263,10 +376,10 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
         if abs(step) <= tol * abs(xm):
             ok = True
             break
-    D, Dx, Dw = mp_determinant(xm, wm, rm, ctx)
+    D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order)
     den = abs(xm * Dx) + abs(wm * Dw)
     res = float(abs(D) / den) if den else 0.0
-    moved = abs(float(xm) - x) > MPMATH_MAX_SHIFT * max(abs(x), 1e-300)
+    moved = abs(float(xm) - x) > max_shift * max(abs(x), 1e-300) or not xm > 0
     return float(xm), float(-Dx / Dw), ok and not moved, res
 
 
@@ -305,9 +418,9 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
             np.concatenate([res, np.zeros(w.size)]))
 
 
-def _check_memory(r: float, w: np.ndarray) -> None:
+def _check_memory(r: float, w: np.ndarray, order: int = 0) -> None:
     w_max = float(w.max())
-    nb, cap = _branch_estimate(r, w_max)
+    nb, cap = _branch_estimate(r, w_max, order)
     need = 16.0 * nb * cap + 64.0 * nb * w.size
     if not need <= MEMORY_LIMIT:
         raise ValueError(f"frequencies reach omega a/c_s = {w_max:.4g}: tracing {float(nb):.4g} branches at "
@@ -316,36 +429,90 @@ def _check_memory(r: float, w: np.ndarray) -> None:
                          "ask for lower frequencies (or fewer)")
 
 
+def _with_low(r: float, w: np.ndarray, low: np.ndarray, x, slope, conv, res, reason,
+              options: dict, order: int) -> Roots:
+    """Merge the lowest branch's roots at the frequencies ``low`` (solved apart) with the
+    tracer's roots at the others, in the order solve_roots returns them."""
+    wt = w[low]
+    q = np.flatnonzero(low)
+    n = q.size
+    if low.all():
+        return Roots(q, np.ones(n, dtype=np.int64), x, wt, slope, conv, res, np.zeros(1), reason)
+    rest = np.flatnonzero(~low)
+    other = solve_roots(r, w[rest], order=order, **options)
+    query = np.concatenate([rest[other.query], q])
+    fields = [np.concatenate([getattr(other, f), v]) for f, v in (
+        ("mode", np.ones(n, dtype=np.int64)), ("x", x), ("w", wt), ("slope", slope),
+        ("converged", conv), ("residual", res), ("reason", reason))]
+    idx = np.lexsort((fields[1], query))
+    mode, xx, ww, ss, cv, rs, rsn = (f[idx] for f in fields)
+    return Roots(query[idx], mode, xx, ww, ss, cv, rs, other.cutoffs, rsn)
+
+
 def _with_series(r: float, w: np.ndarray, tiny: np.ndarray, options: dict) -> Roots:
     """Roots at w <= W_SERIES from the Rayleigh-Love series (L(0,1) only), the others
-    from the tracer, merged in the order solve_roots returns them."""
+    from the tracer."""
     nu = poisson_ratio_of(r)
     c0 = math.sqrt(2.0 * (1.0 + nu))  # c_0 / c_s
     wt = w[tiny]
     x = wt / c0
     x = wt / (c0 * (1.0 - nu * nu * x * x / 4.0))  # one step: the correction is < 1e-120
     slope = c0 * (1.0 - 3.0 * nu * nu * x * x / 4.0)
-    q = np.flatnonzero(tiny)
-    n = q.size
-    if tiny.all():
-        return Roots(q, np.ones(n, dtype=np.int64), x, wt, slope, np.ones(n, dtype=bool),
-                     np.zeros(n), np.zeros(1), np.full(n, "", dtype=object))
-    rest = np.flatnonzero(~tiny)
-    other = solve_roots(r, w[rest], **options)
-    query = np.concatenate([rest[other.query], q])
-    fields = [np.concatenate([getattr(other, f), v]) for f, v in (
-        ("mode", np.ones(n, dtype=np.int64)), ("x", x), ("w", wt), ("slope", slope),
-        ("converged", np.ones(n, dtype=bool)), ("residual", np.zeros(n)),
-        ("reason", np.full(n, "", dtype=object)))]
-    idx = np.lexsort((fields[1], query))
-    mode, xx, ww, ss, cv, rs, rsn = (f[idx] for f in fields)
-    return Roots(query[idx], mode, xx, ww, ss, cv, rs, other.cutoffs, rsn)
+    n = wt.size
+    return _with_low(r, w, tiny, x, slope, np.ones(n, dtype=bool), np.zeros(n),
+                     np.full(n, "", dtype=object), options, 0)
+
+
+def hutchinson_a2(nu: float) -> float:
+    """Second-order coefficient of F(1,1) of a solid rod: w = w_EB (1 - a2 x^2 + O(x^4)),
+    w_EB = (c_0/c_s) x^2 / 2, a2 = (1 + 2 (1 + nu) / kappa) / 8 with Hutchinson's shear
+    coefficient kappa = 6 (1 + nu)^2 / (7 + 12 nu + 4 nu^2) (J. R. Hutchinson, J. Appl.
+    Mech. 68 (2001) 87-92), which makes Timoshenko's beam exact to this order."""
+    kappa = 6.0 * (1.0 + nu) ** 2 / (7.0 + 12.0 * nu + 4.0 * nu * nu)
+    return (1.0 + 2.0 * (1.0 + nu) / kappa) / 8.0
+
+
+def _f11_low(r: float, wt: np.ndarray, options: dict):
+    """F(1,1) at the frequencies ``wt`` below the x where the double-precision
+    determinant is trusted (:func:`_f11_start`): towards the origin it loses about
+    2-3 log10(1/x) digits more than elsewhere, since its P and SV fields become dependent
+    as omega -> 0 and w ~ x^2 is far smaller than x there. Where x <= X_SERIES_FLEXURAL
+    the Euler-Bernoulli series with Hutchinson's second order; elsewhere Newton in mpmath
+    from the mpmath nodes of the branch, with enough digits for the cancellation.
+    Returns (x, dw/dx, converged, residual, reason)."""
+    nu = poisson_ratio_of(r)
+    c0 = math.sqrt(2.0 * (1.0 + nu))
+    a2 = hutchinson_a2(nu)
+    px, pw, _ = _f11_start(r)
+    n = wt.size
+    x = np.sqrt(2.0 * wt / c0)
+    series = x <= X_SERIES_FLEXURAL
+    for _ in range(2):
+        x = np.where(series, np.sqrt(2.0 * wt / (c0 * (1.0 - a2 * np.minimum(x * x, 1e-10)))), x)
+    slope = c0 * x * (1.0 - 2.0 * a2 * x * x)
+    conv = np.ones(n, dtype=bool)
+    res = np.zeros(n)
+    reason = np.full(n, "", dtype=object)
+    rtol, maxiter = options["rtol"], options["maxiter"]
+    mp_dps = options["dps"] if options["precision"] == "mpmath" else 0
+    for i in np.flatnonzero(~series):
+        guess = float(np.interp(math.sqrt(wt[i]), np.sqrt(pw), px))  # x ~ sqrt(w) near 0
+        noise = float(_f11_noise(r, np.array([guess]), wt[i:i + 1])[0])
+        dps = max(mp_dps, RESCUE_DPS + int(max(0.0, math.log10(noise / 1e-16))) + 5)
+        xi, si, ok, ri = _mp_polish(guess, float(wt[i]), r, dps, int(maxiter),
+                                    tol=1e-3 * rtol, order=1, max_shift=0.2)
+        ok = ok and ri <= max(BACKWARD_TOL, rtol)
+        x[i], slope[i], conv[i], res[i] = xi, si, ok, ri
+        if not ok:
+            reason[i] = f"the {dps}-digit Newton iteration of F(1,1) did not converge"
+    return x, slope, conv, res, reason
 
 
 def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str = "double",
                 dps: int = 30, strict: bool = True, progress: bool | None = False,
-                maxiter: int = MAX_ITER) -> Roots:
-    """Every L(0,n) root at the dimensionless frequencies ``w`` (>= 0).
+                maxiter: int = MAX_ITER, order: int = 0) -> Roots:
+    """Every L(0,n) root (``order`` 0) or F(order,n) root (``order`` >= 1) of the solid
+    rod at the dimensionless frequencies ``w`` (>= 0).
 
     ``maxiter``: iteration cap of each root's Newton iteration (and of its mpmath polish);
     a root that does not meet ``rtol`` within it is flagged (``converged`` False) and,
@@ -362,28 +529,39 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     if precision == "mpmath":
         dps = require_integer("dps", dps, minimum=16)  # decimal digits for mpmath
     w = as_float_array("frequencies", w, minimum=0.0)
-    if abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
+    order = require_integer("order", order, minimum=0)
+    if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
         r = 0.5
-    _check_memory(r, w)
-    tiny = (w > 0.0) & (w <= W_SERIES)
+    _check_memory(r, w, order)
+    tiny = (w > 0.0) & (w <= W_SERIES) & (order <= 1)
     if tiny.any():
-        return _with_series(r, w, tiny, dict(rtol=rtol, precision=precision, dps=dps,
-                                             strict=strict, progress=progress, maxiter=maxiter))
-    order = np.argsort(w, kind="stable")
-    ws = w[order]
+        options = dict(rtol=rtol, precision=precision, dps=dps, strict=strict,
+                       progress=progress, maxiter=maxiter)
+        if order == 0:
+            return _with_series(r, w, tiny, options)
+        return _with_low(r, w, tiny, *_f11_low(r, w[tiny], options), options, 1)
+    srt = np.argsort(w, kind="stable")
+    ws = w[srt]
     w_max = float(ws[-1]) if ws[-1] > 0 else 1.0
-    br, tab = _trace(r, w_max, rtol=rtol)
-    form = _form(r)
+    br, tab = _trace(r, w_max, rtol=rtol, order=order)
+    form = _form(r, order)
     qi, mode, x, slope, conv, res = K.solve_queries(ws, br.nodes_x, br.nodes_w, br.nodes_s,
                                                     br.node_start, r, form, tab, rtol,
                                                     NEWTON_TOL, int(maxiter))
-    query = order[qi]
+    query = srt[qi]
     if form == K.FORM_NU0:
         query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,
                                                            conv, res)
     wq = w[query]
     reason = np.where(conv, "", f"Newton did not meet rtol={rtol:g} in maxiter={maxiter}"
                       " iterations").astype(object)
+    apart = np.zeros(x.size, dtype=bool)  # solved in mpmath already: no rescue or polish
+    if order == 1:  # F(1,1) where the double determinant is too noisy: solved apart
+        low = np.flatnonzero((mode == 0) & (wq < _f11_start(r)[1][-1]) & (wq > 0.0))
+        apart[low] = True
+        (x[low], slope[low], conv[low], res[low],
+         reason[low]) = _f11_low(r, wq[low], dict(rtol=rtol, precision=precision, dps=dps,
+                                                   maxiter=maxiter))
     too_big = conv & ~(res <= max(BACKWARD_TOL, rtol))
     conv = conv & ~too_big
     for i in np.flatnonzero(too_big):
@@ -393,16 +571,18 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     # cancel, e.g. L(0,1) for nu -> -1) is solved again in mpmath. It counts only if that
     # meets rtol close to where it started, on a curve of the same slope (a root of a
     # neighbouring branch would have another).
-    for i in np.flatnonzero(~conv & (res <= RESCUE_BACKWARD) & (x > 0.0)):
-        xi, si, ok, ri = _mp_polish(x[i], wq[i], r, RESCUE_DPS, int(maxiter), tol=1e-3 * rtol)
+    for i in np.flatnonzero(~conv & (res <= RESCUE_BACKWARD) & (x > 0.0) & ~apart):
+        xi, si, ok, ri = _mp_polish(x[i], wq[i], r, RESCUE_DPS, int(maxiter), tol=1e-3 * rtol,
+                                    order=order)
         if ok and ri <= max(BACKWARD_TOL, rtol) and abs(si - slope[i]) <= RESCUE_SLOPE_TOL:
             x[i], slope[i], conv[i], res[i], reason[i] = xi, si, True, ri, ""
     if precision == "mpmath":
         with Progress(x.size, f"mpmath polish ({dps} digits)", enabled=progress) as prog:
             for i in range(x.size):
-                if x[i] > 0.0:  # a root at k = 0 is exact already (cutoff or omega = 0)
+                if x[i] > 0.0 and not apart[i]:  # a root at k = 0 is exact already
                     x0 = x[i]
-                    x[i], slope[i], ok, res[i] = _mp_polish(x0, wq[i], r, int(dps), int(maxiter))
+                    x[i], slope[i], ok, res[i] = _mp_polish(x0, wq[i], r, int(dps), int(maxiter),
+                                                            order=order)
                     if conv[i] and not ok:
                         reason[i] = (f"the {dps}-digit polish did not converge within "
                                      f"MPMATH_MAX_SHIFT={MPMATH_MAX_SHIFT:g} of the double root")
@@ -410,7 +590,8 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
                 prog.advance()
     if strict and not conv.all():
         i = int(np.flatnonzero(~conv)[0])
-        raise TracerError(f"root of L(0,{mode[i] + 1}) did not converge at omega a/c_s = "
+        name = f"F({order},{mode[i] + 1})" if order else f"L(0,{mode[i] + 1})"
+        raise TracerError(f"root of {name} did not converge at omega a/c_s = "
                           f"{wq[i]:.12g}, k a = {x[i]:.12g}: {reason[i]} (pass strict=False to "
                           "keep it flagged)")
     # one root per (query, branch interval) by construction; order by query, then k
