@@ -5,13 +5,20 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy import special
 
 from ._results import Branch, DispersionCurves, ModeSet
 from ._rod import Rod
+from ._flexural import cutoffs_flexural
+from ._torsional import bessel_j2_zeros
 from ._tracer import MAX_ITER, RTOL, Roots, cutoffs_dimensionless, solve_roots
 from .checks import as_float_array, require_finite, require_integer
 
-__all__ = ["modes_at", "dispersion", "phase_velocity", "group_velocity", "cutoff_frequencies"]
+__all__ = ["FAMILIES", "modes_at", "dispersion", "phase_velocity", "group_velocity",
+           "cutoff_frequencies", "mode_label"]
+
+#: The mode families: L(0,n), T(0,n) (order 0) and F(m,n) (order m >= 1).
+FAMILIES = ("longitudinal", "torsional", "flexural")
 
 
 def _check_rod(rod) -> Rod:
@@ -20,8 +27,32 @@ def _check_rod(rod) -> Rod:
     return rod
 
 
+def _check_family(family, order) -> int:
+    """The circumferential order m, checked against the family."""
+    if family not in FAMILIES:
+        raise ValueError(f"family={family!r} must be one of {', '.join(map(repr, FAMILIES))}")
+    order = require_integer("order", order, minimum=0)
+    if family == "flexural" and order < 1:
+        raise ValueError(f"order={order!r}: the flexural modes F(m,n) have order m >= 1 (m = 0 is "
+                         "the longitudinal and torsional families)")
+    if family != "flexural" and order != 0:
+        raise ValueError(f"order={order!r}: {family} modes have order 0; modes of order m >= 1 are "
+                         "family='flexural'")
+    return order
+
+
+def mode_label(family: str, order: int, n: int) -> str:
+    """``"L(0,n)"``, ``"T(0,n)"`` or ``"F(m,n)"``.
+
+    >>> mode_label("flexural", 2, 1)
+    'F(2,1)'
+    """
+    order = _check_family(family, order)
+    return {"longitudinal": "L", "torsional": "T", "flexural": "F"}[family] + f"({order},{n})"
+
+
 def _roots(rod: Rod, frequencies, rtol, precision, dps, strict, progress=False,
-           maxiter=MAX_ITER) -> tuple[np.ndarray, Roots]:
+           maxiter=MAX_ITER, family="longitudinal", order=0) -> tuple[np.ndarray, Roots]:
     f = as_float_array("frequencies", frequencies, minimum=0.0)
     with np.errstate(over="ignore"):
         w = 2.0 * math.pi * f * rod.radius / rod.c_s
@@ -30,28 +61,41 @@ def _roots(rod: Rod, frequencies, rtol, precision, dps, strict, progress=False,
         raise ValueError(f"frequencies contains {float(bad)!r} Hz: with radius {rod.radius!r} m and c_s = "
                          f"{rod.c_s!r} m/s its omega a/c_s overflows a double")
     return f, solve_roots(rod.speed_ratio_squared, w, rtol=rtol, precision=precision, dps=dps,
-                          strict=strict, progress=progress, maxiter=maxiter)
+                          strict=strict, progress=progress, maxiter=maxiter, order=order,
+                          torsional=family == "torsional")
 
 
-def _si(rod: Rod, roots: Roots):
+#: Phase speed (m/s) of the lowest mode at omega = 0, its long-wave limit: L(0,1) at c_0,
+#: T(0,1) at c_s, F(1,1) (Euler-Bernoulli, c_ph ~ sqrt(omega)) at 0.
+_V_PHASE_AT_ZERO = {"longitudinal": lambda rod: rod.c_bar, "torsional": lambda rod: rod.c_s,
+                    "flexural": lambda rod: 0.0}
+
+
+def _si(rod: Rod, roots: Roots, family: str = "longitudinal"):
     """wavenumber (rad/m), phase and group velocity (m/s) of every root."""
     k = roots.x / rod.radius
     with np.errstate(divide="ignore", invalid="ignore"):
         vp = np.where(roots.x > 0, rod.c_s * roots.w / np.where(roots.x > 0, roots.x, 1.0), np.inf)
-    vp = np.where((roots.x == 0) & (roots.w == 0), rod.c_bar, vp)  # L(0,1) at omega = 0
+    vp = np.where((roots.x == 0) & (roots.w == 0), _V_PHASE_AT_ZERO[family](rod), vp)
     vg = rod.c_s * roots.slope
     return k, vp, vg
 
 
-def modes_at(rod: Rod, frequency: float, *, rtol: float = RTOL, precision: str = "double",
-             dps: int = 30, strict: bool = True, maxiter: int = MAX_ITER) -> ModeSet:
-    """Every propagating longitudinal mode of ``rod`` at one frequency.
+def modes_at(rod: Rod, frequency: float, *, family: str = "longitudinal", order: int = 0,
+             rtol: float = RTOL, precision: str = "double", dps: int = 30, strict: bool = True,
+             maxiter: int = MAX_ITER) -> ModeSet:
+    """Every propagating mode of one family of ``rod`` at one frequency.
 
     Parameters
     ----------
     rod : Rod
     frequency : float
         Frequency f, Hz (>= 0).
+    family : {"longitudinal", "torsional", "flexural"}
+        L(0,n) (default), T(0,n) or F(m,n).
+    order : int
+        Circumferential order m: 0 for the longitudinal and torsional families (default),
+        m >= 1 for the flexural family.
     rtol : float, optional
         Relative tolerance on each wavenumber (default :data:`pochhammer.RTOL`).
     precision : {"double", "mpmath"}
@@ -74,8 +118,9 @@ def modes_at(rod: Rod, frequency: float, *, rtol: float = RTOL, precision: str =
     References
     ----------
     L. Pochhammer, J. reine angew. Math. 81 (1876) 324-336; C. Chree, Trans. Camb. Phil.
-    Soc. 14 (1889) 250-369 (the frequency equation). The tracer is checked against the
-    table of D. Bancroft, Phys. Rev. 59 (1941) 588-593.
+    Soc. 14 (1889) 250-369 (the frequency equation); Y.-H. Pao and R. D. Mindlin, J. Appl.
+    Mech. 27 (1960) 513-520 (flexural modes). The tracer is checked against the table of
+    D. Bancroft, Phys. Rev. 59 (1941) 588-593.
 
     Examples
     --------
@@ -83,20 +128,25 @@ def modes_at(rod: Rod, frequency: float, *, rtol: float = RTOL, precision: str =
     >>> m = modes_at(PAPER_ROD, 300e3)
     >>> m.label
     ('L(0,1)',)
+    >>> modes_at(PAPER_ROD, 300e3, family="flexural", order=1).label
+    ('F(1,3)', 'F(1,2)', 'F(1,1)')
     """
     f = require_finite("frequency", frequency)
-    _, roots = _roots(_check_rod(rod), [f], rtol, precision, dps, strict, maxiter=maxiter)
-    k, vp, vg = _si(rod, roots)
-    return ModeSet(f, k, vp, vg, roots.mode, tuple(f"L(0,{n})" for n in roots.mode),
-                   roots.converged, roots.residual, tuple(roots.reason))
+    order = _check_family(family, order)
+    _, roots = _roots(_check_rod(rod), [f], rtol, precision, dps, strict, maxiter=maxiter,
+                      family=family, order=order)
+    k, vp, vg = _si(rod, roots, family)
+    return ModeSet(f, k, vp, vg, roots.mode, tuple(mode_label(family, order, n) for n in roots.mode),
+                   roots.converged, roots.residual, tuple(roots.reason), family, order)
 
 
-def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "double",
-               dps: int = 30, strict: bool = True, progress: bool | None = False,
-               maxiter: int = MAX_ITER) -> DispersionCurves:
-    """Trace every L(0,n) branch of ``rod`` at the given frequencies (Hz, >= 0).
+def dispersion(rod: Rod, frequencies, *, family: str = "longitudinal", order: int = 0,
+               rtol: float = RTOL, precision: str = "double", dps: int = 30, strict: bool = True,
+               progress: bool | None = False, maxiter: int = MAX_ITER) -> DispersionCurves:
+    """Trace every branch of one family of ``rod`` at the given frequencies (Hz, >= 0).
 
-    Options as in :func:`modes_at`; ``progress`` draws a bar during the mpmath polish
+    Options as in :func:`modes_at` (``family`` and ``order`` choose L(0,n), T(0,n) or
+    F(m,n)); ``progress`` draws a bar during the mpmath polish
     (True, or None for "when stderr is a terminal"; default off). Returns a
     :class:`DispersionCurves`.
 
@@ -114,8 +164,10 @@ def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "d
     ['L(0,1)']
     """
     rod = _check_rod(rod)
-    f, roots = _roots(rod, frequencies, rtol, precision, dps, strict, progress, maxiter)
-    k, vp, vg = _si(rod, roots)
+    order = _check_family(family, order)
+    f, roots = _roots(rod, frequencies, rtol, precision, dps, strict, progress, maxiter,
+                      family, order)
+    k, vp, vg = _si(rod, roots, family)
     fq = f[roots.query]
     branches = []
     for n in np.unique(roots.mode):
@@ -124,14 +176,16 @@ def dispersion(rod: Rod, frequencies, *, rtol: float = RTOL, precision: str = "d
         cut = roots.cutoffs[n - 1] * rod.c_s / (2 * math.pi * rod.radius) if n - 1 < roots.cutoffs.size else math.nan
         branches.append(Branch(int(n), float(cut), fq[sel], k[sel], vp[sel], vg[sel],
                                roots.converged[sel], roots.residual[sel],
-                               tuple(roots.reason[sel])))
-    return DispersionCurves(rod, f, tuple(branches))
+                               tuple(roots.reason[sel]), family, order))
+    return DispersionCurves(rod, f, tuple(branches), family, order)
 
 
-def _forward(rod, frequencies, mode, rtol, which):
-    require_integer("mode", mode, minimum=1)  # n of L(0,n)
-    f, roots = _roots(_check_rod(rod), frequencies, rtol, "double", 30, True)
-    k, vp, vg = _si(rod, roots)
+def _forward(rod, frequencies, mode, rtol, which, family, order):
+    require_integer("mode", mode, minimum=1)  # n of L(0,n), T(0,n), F(m,n)
+    order = _check_family(family, order)
+    f, roots = _roots(_check_rod(rod), frequencies, rtol, "double", 30, True, family=family,
+                      order=order)
+    k, vp, vg = _si(rod, roots, family)
     out = np.full(f.size, np.nan)
     # the forward root of the branch: positive group velocity, largest k if several
     for i in np.flatnonzero((roots.mode == mode) & (vg > 0)):
@@ -140,9 +194,11 @@ def _forward(rod, frequencies, mode, rtol, which):
     return out
 
 
-def phase_velocity(rod: Rod, frequencies, mode: int = 1, *, rtol: float = RTOL) -> np.ndarray:
-    """Phase velocity (m/s) of the forward branch of L(0,mode); NaN where it does not
-    propagate (below its cutoff or zero-group-velocity point).
+def phase_velocity(rod: Rod, frequencies, mode: int = 1, *, family: str = "longitudinal",
+                   order: int = 0, rtol: float = RTOL) -> np.ndarray:
+    """Phase velocity (m/s) of the forward branch of L(0,mode) (or of T(0,mode), F(order,mode)
+    with ``family``); NaN where it does not propagate (below its cutoff or
+    zero-group-velocity point).
 
     Examples
     --------
@@ -150,27 +206,55 @@ def phase_velocity(rod: Rod, frequencies, mode: int = 1, *, rtol: float = RTOL) 
     >>> float(phase_velocity(PAPER_ROD, [1e3])[0]) / PAPER_ROD.c_bar  # doctest: +ELLIPSIS
     0.99999...
     """
-    return _forward(rod, frequencies, mode, rtol, "phase")
+    return _forward(rod, frequencies, mode, rtol, "phase", family, order)
 
 
-def group_velocity(rod: Rod, frequencies, mode: int = 1, *, rtol: float = RTOL) -> np.ndarray:
-    """Group velocity dω/dk (m/s) of the forward branch of L(0,mode); NaN where it does
-    not propagate."""
-    return _forward(rod, frequencies, mode, rtol, "group")
+def group_velocity(rod: Rod, frequencies, mode: int = 1, *, family: str = "longitudinal",
+                   order: int = 0, rtol: float = RTOL) -> np.ndarray:
+    """Group velocity dω/dk (m/s) of the forward branch of L(0,mode) (or T(0,mode),
+    F(order,mode) with ``family``); NaN where it does not propagate."""
+    return _forward(rod, frequencies, mode, rtol, "group", family, order)
 
 
-def cutoff_frequencies(rod: Rod, count: int) -> np.ndarray:
-    """The first ``count`` cutoff frequencies (Hz): those of L(0,2), ..., L(0,count+1).
+def cutoff_frequencies(rod: Rod, count: int, *, family: str = "longitudinal", order: int = 0,
+                       with_factors: bool = False):
+    """The first ``count`` cutoff frequencies (Hz) of a family, exact, ascending.
 
-    They are the exact roots of the k = 0 factorisation ``J1(beta a) = 0`` or
-    ``2 J1(alpha a) - (c_p/c_s)^2 (alpha a) J0(alpha a) = 0`` (L(0,1) has none).
+    They are the roots of the k = 0 factors of the frequency equation:
+
+    * L(0,n), n >= 2: ``J1(beta a) = 0`` ("shear") or
+      ``2 J1(alpha a) - (c_p/c_s)^2 (alpha a) J0(alpha a) = 0`` ("dilatational");
+    * T(0,n), n >= 2: ``J2(beta a) = 0`` ("shear");
+    * F(m,n): ``J_m'(beta a) = 0`` ("axial shear") or the in-plane (plane-strain)
+      vibrations of the disc ("plane strain").
+
+    L(0,1), T(0,1) and F(1,1) start at f = 0 and are not listed (F(m,1), m >= 2, has a
+    cutoff and is). With ``with_factors`` returns ``(frequencies, factors)``, the second a
+    tuple naming each cutoff's factor.
+
+    >>> from pochhammer import PAPER_ROD
+    >>> f, why = cutoff_frequencies(PAPER_ROD, 2, family="flexural", order=1, with_factors=True)
+    >>> why
+    ('axial shear', 'plane strain')
     """
     rod = _check_rod(rod)
+    order = _check_family(family, order)
     count = require_integer("count", count, minimum=1)
+    r = rod.speed_ratio_squared
     w_lim = 4.0 * count + 8.0
     while True:
-        w = cutoffs_dimensionless(rod.speed_ratio_squared, w_lim)
+        if family == "longitudinal":
+            shear = special.jn_zeros(1, int(w_lim / math.pi) + 3)
+            shear = shear[shear <= w_lim]
+            w = cutoffs_dimensionless(r, w_lim)
+            why = np.where(np.isin(w, shear), "shear", "dilatational")
+        elif family == "torsional":
+            w = bessel_j2_zeros(w_lim)
+            why = np.full(w.size, "shear")
+        else:
+            w, why = cutoffs_flexural(r, order, w_lim)
         if w.size >= count:
             break
         w_lim *= 2
-    return w[:count] * rod.c_s / (2 * math.pi * rod.radius)
+    f = w[:count] * rod.c_s / (2 * math.pi * rod.radius)
+    return (f, tuple(str(v) for v in why[:count])) if with_factors else f

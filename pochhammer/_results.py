@@ -24,9 +24,12 @@ def _json_number(v: float):
     return float(v) if math.isfinite(v) else None
 
 
+_LETTER = {"longitudinal": "L", "torsional": "T", "flexural": "F"}
+
+
 @dataclass(frozen=True)
 class ModeSet:
-    """Every propagating L(0,n) mode at one frequency, ordered by wavenumber.
+    """Every propagating mode of one family at one frequency, ordered by wavenumber.
 
     Attributes
     ----------
@@ -38,12 +41,16 @@ class ModeSet:
         m/s. The group velocity is negative on a backward-wave branch; the phase speed
         is ``inf`` exactly at a cutoff (k = 0).
     label : tuple of str
-        ``"L(0,n)"`` for each root; ``mode`` holds n.
+        ``"L(0,n)"``, ``"T(0,n)"`` or ``"F(m,n)"`` for each root; ``mode`` holds n.
     converged, residual : ndarray
         Per root: converged flag, and backward error |D| / (|k D_k| + |omega D_omega|).
     reason : tuple of str
         Per root: why it is not converged ("" where it is). Only ``strict=False`` returns
         such roots.
+    family : str
+        "longitudinal", "torsional" or "flexural".
+    order : int
+        Circumferential order m (0 for L and T).
     """
 
     frequency: float
@@ -55,6 +62,8 @@ class ModeSet:
     converged: np.ndarray
     residual: np.ndarray
     reason: tuple = ()
+    family: str = "longitudinal"
+    order: int = 0
 
     def __len__(self) -> int:
         return int(self.wavenumber.size)
@@ -62,11 +71,11 @@ class ModeSet:
 
 @dataclass(frozen=True)
 class Branch:
-    """One traced branch L(0,n), its roots ordered by wavenumber (SI units).
+    """One traced branch (L(0,n), T(0,n) or F(m,n)), its roots ordered by wavenumber (SI units).
 
     Ordered by k, the points follow the curve through a zero-group-velocity point,
-    where frequency turns back. ``converged``, ``residual`` and ``reason`` per root as in
-    :class:`ModeSet`.
+    where frequency turns back. ``converged``, ``residual`` and ``reason`` per root, and
+    ``family`` and ``order``, as in :class:`ModeSet`.
     """
 
     mode: int
@@ -78,15 +87,17 @@ class Branch:
     converged: np.ndarray
     residual: np.ndarray
     reason: tuple = ()
+    family: str = "longitudinal"
+    order: int = 0
 
     @property
     def label(self) -> str:
-        return f"L(0,{self.mode})"
+        return f"{_LETTER[self.family]}({self.order},{self.mode})"
 
 
 @dataclass(frozen=True)
 class DispersionCurves:
-    """Dispersion curves of the longitudinal modes of a rod.
+    """Dispersion curves of one mode family of a rod.
 
     Attributes
     ----------
@@ -94,19 +105,31 @@ class DispersionCurves:
     frequencies : ndarray
         The frequencies asked for, Hz.
     branches : tuple of Branch
-        L(0,1), L(0,2), ... (only branches with at least one root).
+        e.g. L(0,1), L(0,2), ... (only branches with at least one root).
+    family : str
+        "longitudinal", "torsional" or "flexural".
+    order : int
+        Circumferential order m (0 for L and T).
     """
 
     rod: Rod
     frequencies: np.ndarray
     branches: tuple = field(default_factory=tuple)
+    family: str = "longitudinal"
+    order: int = 0
+
+    @property
+    def family_label(self) -> str:
+        """``"L(0,n)"``, ``"T(0,n)"`` or ``"F(m,n)"`` with m filled in."""
+        return f"{_LETTER[self.family]}({self.order},n)"
 
     def branch(self, mode: int) -> Branch:
-        """The branch L(0, mode); raises KeyError if it has no root here."""
+        """The branch of number n = ``mode``; raises KeyError if it has no root here."""
         for b in self.branches:
             if b.mode == mode:
                 return b
-        raise KeyError(f"mode={mode!r}: L(0,{mode}) has no root at these frequencies "
+        label = f"{_LETTER[self.family]}({self.order},{mode})"
+        raise KeyError(f"mode={mode!r}: {label} has no root at these frequencies "
                        f"(modes present: {[b.mode for b in self.branches]})")
 
     def rows(self):
@@ -137,6 +160,8 @@ class DispersionCurves:
                     "youngs_modulus_pa": rod.youngs_modulus, "poisson_ratio": rod.poisson_ratio,
                     "c_p_m_s": rod.c_p, "c_s_m_s": rod.c_s, "c_bar_m_s": rod.c_bar,
                     "c_rayleigh_m_s": rod.c_rayleigh},
+            "family": self.family,
+            "order": self.order,
             "frequencies_hz": [float(f) for f in self.frequencies],
             "branches": [{
                 "mode": b.label,

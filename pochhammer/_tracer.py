@@ -510,9 +510,10 @@ def _f11_low(r: float, wt: np.ndarray, options: dict):
 
 def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str = "double",
                 dps: int = 30, strict: bool = True, progress: bool | None = False,
-                maxiter: int = MAX_ITER, order: int = 0) -> Roots:
+                maxiter: int = MAX_ITER, order: int = 0, torsional: bool = False) -> Roots:
     """Every L(0,n) root (``order`` 0) or F(order,n) root (``order`` >= 1) of the solid
-    rod at the dimensionless frequencies ``w`` (>= 0).
+    rod at the dimensionless frequencies ``w`` (>= 0); with ``torsional``, the exact
+    T(0,n) roots instead (:mod:`pochhammer._torsional`).
 
     ``maxiter``: iteration cap of each root's Newton iteration (and of its mpmath polish);
     a root that does not meet ``rtol`` within it is flagged (``converged`` False) and,
@@ -530,6 +531,9 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
         dps = require_integer("dps", dps, minimum=16)  # decimal digits for mpmath
     w = as_float_array("frequencies", w, minimum=0.0)
     order = require_integer("order", order, minimum=0)
+    if torsional:
+        from ._torsional import torsional_roots
+        return torsional_roots(w, precision=precision, dps=dps)
     if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
         r = 0.5
     _check_memory(r, w, order)

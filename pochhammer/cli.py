@@ -1,5 +1,7 @@
 """Command line: ``pochhammer curves``, ``simulate``, ``reproduce``, ``bench tracer|dem``.
 
+``curves --family longitudinal|torsional|flexural --order m`` chooses the mode family.
+
 Bad input, and any error the package itself raises (:class:`ValueError`,
 :class:`pochhammer.TracerError`, :class:`dem.DEMError`, :class:`pochhammer.study.StudyError`,
 an unwritable file), prints one line and exits with status 2. Ctrl-C prints one line and
@@ -74,13 +76,20 @@ def _rod(args):
 def _build_parser() -> argparse.ArgumentParser:
     from . import knak2022
 
-    parser = _Parser(prog="pochhammer", description="Guided longitudinal waves in elastic rods.")
+    parser = _Parser(prog="pochhammer", description="Guided elastic waves in rods.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    c = sub.add_parser("curves", help="dispersion curves of the L(0,n) modes of a rod",
-                       description="Trace every L(0,n) branch at the given frequencies and "
-                                   "print a summary; write CSV, JSON and a plot on request.")
+    c = sub.add_parser("curves", help="dispersion curves of a rod: L(0,n), T(0,n) or F(m,n)",
+                       description="Trace every branch of one mode family (longitudinal L(0,n), "
+                                   "torsional T(0,n) or flexural F(m,n)) at the given frequencies "
+                                   "and print a summary; write CSV, JSON and a plot on request.")
     _add_rod_options(c)
+    m = c.add_argument_group("modes")
+    m.add_argument("--family", choices=("longitudinal", "torsional", "flexural"),
+                   default="longitudinal", help="mode family (default %(default)s)")
+    m.add_argument("--order", type=int, default=None,
+                   help="circumferential order m: 0 for longitudinal and torsional, >= 1 for "
+                        "flexural (default 0, or 1 for flexural)")
     g = c.add_argument_group("frequencies (Hz)")
     g.add_argument("--fmin", type=float, default=0.0, help="lowest frequency, Hz (default %(default)s)")
     g.add_argument("--fmax", type=float, default=300e3, help="highest frequency, Hz (default %(default)s)")
@@ -173,7 +182,9 @@ def _cmd_curves(args) -> int:
         raise ValueError(f"--dps={args.dps} must be >= 16 (decimal digits for mpmath)")
     for option in ("csv", "json", "plot"):
         _writable_file(f"--{option}", getattr(args, option))
-    curves = dispersion(rod, f, rtol=RTOL if args.rtol is None else args.rtol,
+    order = args.order if args.order is not None else int(args.family == "flexural")
+    curves = dispersion(rod, f, family=args.family, order=order,
+                        rtol=RTOL if args.rtol is None else args.rtol,
                         precision=args.precision, dps=args.dps, progress=None)
     print(f"rod: a = {rod.radius:g} m, rho = {rod.density:g} kg/m^3, E = {rod.youngs_modulus:g} Pa, "
           f"nu = {rod.poisson_ratio:g}")
@@ -192,7 +203,8 @@ def _cmd_curves(args) -> int:
         print(f"wrote {curves.to_json(args.json)}")
     if args.plot:
         _save_plot(args.plot, lambda fig: curves.plot(ax=fig.subplots(2, 1, sharex=True)),
-                   f"L(0,n) of a rod, a = {rod.radius * 1e3:g} mm, nu = {rod.poisson_ratio:g}",
+                   f"{curves.family_label} of a rod, a = {rod.radius * 1e3:g} mm, "
+                   f"nu = {rod.poisson_ratio:g}",
                    size=(7, 6.4))
     return 0
 
