@@ -1,7 +1,8 @@
-"""pochhammer: guided longitudinal waves in solid elastic rods.
+"""pochhammer: guided elastic waves in solid rods.
 
-The Pochhammer-Chree root tracer for the longitudinal modes L(0,n): every branch,
-phase and group velocity, with mpmath as the high-precision check.
+The Pochhammer-Chree root tracer for the longitudinal L(0,n), torsional T(0,n) and
+flexural F(m,n) modes: every branch, phase and group velocity, frequencies at given
+wavenumbers and zero-group-velocity points, with mpmath as the high-precision check.
 
 ``import pochhammer`` is light: the compiled tracer (Numba) and SciPy's root finders are
 loaded when a function that needs them is first used. The study pipeline, the benchmarks
@@ -20,15 +21,16 @@ from ._rod import Rod
 from .knak2022 import ROD as PAPER_ROD
 
 if TYPE_CHECKING:  # what the lazy names below resolve to (for type checkers and the API docs)
-    from ._api import cutoff_frequencies, dispersion, group_velocity, modes_at, phase_velocity
+    from ._api import (FAMILIES, cutoff_frequencies, dispersion, frequencies_at, group_velocity,
+                       modes_at, phase_velocity, zgv_points)
     from ._determinant import determinant
-    from ._results import Branch, DispersionCurves, ModeSet
+    from ._results import Branch, DispersionCurves, ModeSet, ZGVPoints
     from ._tracer import RTOL, TracerError
 
 __all__ = [
     "Rod", "PAPER_ROD", "determinant", "modes_at", "dispersion", "phase_velocity",
-    "group_velocity", "cutoff_frequencies", "DispersionCurves", "Branch", "ModeSet",
-    "TracerError", "RTOL",
+    "group_velocity", "cutoff_frequencies", "frequencies_at", "zgv_points", "FAMILIES",
+    "DispersionCurves", "Branch", "ModeSet", "ZGVPoints", "TracerError", "RTOL",
 ]
 
 __version__ = "0.1.0"
@@ -37,8 +39,10 @@ __version__ = "0.1.0"
 _LAZY = {
     "determinant": "._determinant",
     "modes_at": "._api", "dispersion": "._api", "phase_velocity": "._api",
-    "group_velocity": "._api", "cutoff_frequencies": "._api",
+    "group_velocity": "._api", "cutoff_frequencies": "._api", "frequencies_at": "._api",
+    "zgv_points": "._api", "FAMILIES": "._api",
     "DispersionCurves": "._results", "Branch": "._results", "ModeSet": "._results",
+    "ZGVPoints": "._results",
     "TracerError": "._tracer", "RTOL": "._tracer",
 }
 

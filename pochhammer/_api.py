@@ -7,15 +7,15 @@ import math
 import numpy as np
 from scipy import special
 
-from ._results import Branch, DispersionCurves, ModeSet
+from ._results import Branch, DispersionCurves, ModeSet, ZGVPoints
 from ._rod import Rod
 from ._flexural import cutoffs_flexural
 from ._torsional import bessel_j2_zeros
-from ._tracer import MAX_ITER, RTOL, Roots, cutoffs_dimensionless, solve_roots
-from .checks import as_float_array, require_finite, require_integer
+from ._tracer import MAX_ITER, RTOL, Roots, TracerError, cutoffs_dimensionless, solve_roots
+from .checks import as_float_array, require_finite, require_integer, require_positive
 
 __all__ = ["FAMILIES", "modes_at", "dispersion", "phase_velocity", "group_velocity",
-           "cutoff_frequencies", "mode_label"]
+           "cutoff_frequencies", "mode_label", "frequencies_at", "zgv_points"]
 
 #: The mode families: L(0,n), T(0,n) (order 0) and F(m,n) (order m >= 1).
 FAMILIES = ("longitudinal", "torsional", "flexural")
@@ -258,3 +258,98 @@ def cutoff_frequencies(rod: Rod, count: int, *, family: str = "longitudinal", or
         w_lim *= 2
     f = w[:count] * rod.c_s / (2 * math.pi * rod.radius)
     return (f, tuple(str(v) for v in why[:count])) if with_factors else f
+
+
+def _w_of(rod: Rod, name: str, f: float) -> float:
+    with np.errstate(over="ignore"):
+        w = 2.0 * math.pi * f * rod.radius / rod.c_s
+    if not math.isfinite(w):
+        raise ValueError(f"{name}={f!r} Hz: its omega a/c_s overflows a double")
+    return w
+
+
+def frequencies_at(rod: Rod, wavenumbers, *, fmax: float, family: str = "longitudinal",
+                   order: int = 0, rtol: float = RTOL) -> DispersionCurves:
+    """Every branch's frequency at the given real wavenumbers (rad/m, >= 0), up to ``fmax``.
+
+    The view an eigen solver gives: at each k, the frequencies f_1(k) < f_2(k) < ... of
+    the family that are at most ``fmax`` (Hz), the n-th labelled n (its rank at that k),
+    with phase and group velocity. Found on the branches the tracer follows in k, each
+    frequency by Newton's method in omega at that k.
+
+    Returns
+    -------
+    DispersionCurves
+        With ``wavenumbers`` the k asked for and ``frequencies`` the frequencies found.
+
+    Examples
+    --------
+    >>> from pochhammer import PAPER_ROD, frequencies_at
+    >>> c = frequencies_at(PAPER_ROD, [0.0, 500.0], fmax=400e3)
+    >>> [b.label for b in c.branches]
+    ['L(0,1)', 'L(0,2)', 'L(0,3)']
+    """
+    from ._kview import frequencies_dimensionless
+
+    rod = _check_rod(rod)
+    order = _check_family(family, order)
+    kq = as_float_array("wavenumbers", wavenumbers, minimum=0.0)
+    fmax = require_finite("fmax", fmax)
+    if not fmax > 0:
+        raise ValueError(f"fmax={fmax!r} Hz must be > 0")
+    with np.errstate(over="ignore"):
+        x = kq * rod.radius
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"wavenumbers holds {float(kq[~np.isfinite(x)][0])!r} rad/m: k a overflows")
+    rtol = require_positive("rtol", rtol)
+    q, mode, w, slope, conv, res = frequencies_dimensionless(
+        rod.speed_ratio_squared, x, _w_of(rod, "fmax", fmax), order=order,
+        torsional=family == "torsional", rtol=rtol)
+    if not conv.all():
+        i = int(np.flatnonzero(~conv)[0])
+        raise TracerError(f"{mode_label(family, order, int(mode[i]))} at k = {kq[q[i]]!r} rad/m did "
+                          f"not converge (backward error {res[i]:.3g})")
+    roots = Roots(q, mode, x[q], w, slope, conv, res, np.empty(0), np.full(q.size, "", dtype=object))
+    k, vp, vg = _si(rod, roots, family)
+    f = w * rod.c_s / (2 * math.pi * rod.radius)
+    branches = []
+    cuts = cutoff_frequencies(rod, int(mode.max(initial=1)), family=family, order=order)
+    has_origin = family != "flexural" or order == 1
+    for n in np.unique(mode):
+        sel = np.flatnonzero(mode == n)
+        sel = sel[np.argsort(k[sel], kind="stable")]
+        ci = n - 1 - int(has_origin)
+        cut = 0.0 if ci < 0 else float(cuts[ci])
+        branches.append(Branch(int(n), cut, f[sel], k[sel], vp[sel], vg[sel], conv[sel], res[sel],
+                               ("",) * sel.size, family, order))
+    return DispersionCurves(rod, np.unique(f), tuple(branches), family, order, kq)
+
+
+def zgv_points(rod: Rod, *, fmax: float, family: str = "longitudinal", order: int = 0) -> ZGVPoints:
+    """Every zero-group-velocity point of a family with frequency up to ``fmax`` (Hz).
+
+    Each is the root of D = dD/dk = 0 (a 2-D solve), polished in mpmath at
+    :data:`pochhammer._kview.ZGV_DPS` digits from where the tracer finds the slope of a
+    branch change sign; between a point and its branch's cutoff the branch carries a
+    backward wave. T(0,n) has none.
+
+    Examples
+    --------
+    >>> from pochhammer import PAPER_ROD, zgv_points
+    >>> z = zgv_points(PAPER_ROD, fmax=400e3, family="flexural", order=2)
+    >>> z.label, round(float(z.frequency[0]) / 1e3, 1)
+    (('F(2,1)',), 230.9)
+    """
+    from ._kview import zgv_dimensionless
+
+    rod = _check_rod(rod)
+    order = _check_family(family, order)
+    fmax = require_finite("fmax", fmax)
+    if not fmax > 0:
+        raise ValueError(f"fmax={fmax!r} Hz must be > 0")
+    pts = [] if family == "torsional" else zgv_dimensionless(
+        rod.speed_ratio_squared, _w_of(rod, "fmax", fmax), order=order)
+    mode = np.array([p[0] for p in pts], dtype=np.int64)
+    k = np.array([p[1] for p in pts]) / rod.radius
+    f = np.array([p[2] for p in pts]) * rod.c_s / (2 * math.pi * rod.radius)
+    return ZGVPoints(f, k, mode, tuple(mode_label(family, order, int(n)) for n in mode), family, order)

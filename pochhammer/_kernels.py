@@ -403,3 +403,32 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
                 be[n] = e
                 n += 1
     return qi, br, xr, sr, cv, be
+
+
+@numba.njit(cache=True)
+def values_at_x(xq, nodes_x, nodes_w, nodes_s, node_start, r, form, tab, newton_tol, maxit):
+    """w and dw/dx of every branch at each x of ``xq`` inside the branch's node range
+    (Newton in w from its Hermite interpolant). Returns (W, S, converged), shape
+    (queries, branches); NaN where a branch does not reach x."""
+    nb = node_start.shape[0] - 1
+    nq = xq.shape[0]
+    W = np.full((nq, nb), np.nan)
+    S = np.full((nq, nb), np.nan)
+    C = np.zeros((nq, nb), dtype=np.bool_)
+    for b in range(nb):
+        lo = node_start[b]
+        hi = node_start[b + 1]
+        if hi - lo < 2:
+            continue
+        for q in range(nq):
+            x = xq[q]
+            if x < nodes_x[lo] or x > nodes_x[hi - 1]:
+                continue
+            i = lo + np.searchsorted(nodes_x[lo:hi], x) - 1
+            i = min(max(i, lo), hi - 2)
+            w, conv, s, _ = _branch_w(x, nodes_x[i], nodes_x[i + 1], nodes_w[i], nodes_w[i + 1],
+                                      nodes_s[i], nodes_s[i + 1], r, form, tab, newton_tol, maxit)
+            W[q, b] = w
+            S[q, b] = s
+            C[q, b] = conv
+    return W, S, C

@@ -12,7 +12,7 @@ import numpy as np
 
 from ._rod import Rod
 
-__all__ = ["ModeSet", "Branch", "DispersionCurves", "CSV_COLUMNS"]
+__all__ = ["ModeSet", "Branch", "DispersionCurves", "ZGVPoints", "CSV_COLUMNS"]
 
 #: Column order of :meth:`DispersionCurves.to_csv` (one row per root).
 CSV_COLUMNS = ("frequency_hz", "mode", "wavenumber_rad_m", "phase_velocity_m_s",
@@ -110,6 +110,9 @@ class DispersionCurves:
         "longitudinal", "torsional" or "flexural".
     order : int
         Circumferential order m (0 for L and T).
+    wavenumbers : ndarray or None
+        The wavenumbers asked for, rad/m, when made by :func:`pochhammer.frequencies_at`
+        (then ``frequencies`` holds the frequencies found); None otherwise.
     """
 
     rod: Rod
@@ -117,6 +120,7 @@ class DispersionCurves:
     branches: tuple = field(default_factory=tuple)
     family: str = "longitudinal"
     order: int = 0
+    wavenumbers: np.ndarray | None = None
 
     @property
     def family_label(self) -> str:
@@ -162,6 +166,8 @@ class DispersionCurves:
                     "c_rayleigh_m_s": rod.c_rayleigh},
             "family": self.family,
             "order": self.order,
+            **({} if self.wavenumbers is None
+               else {"wavenumbers_rad_m": [float(k) for k in self.wavenumbers]}),
             "frequencies_hz": [float(f) for f in self.frequencies],
             "branches": [{
                 "mode": b.label,
@@ -228,3 +234,36 @@ class DispersionCurves:
         axes[-1].set_xlabel(xlabel)
         axes[0].legend(fontsize=7, ncol=4, loc="upper right")
         return lines
+
+
+@dataclass(frozen=True)
+class ZGVPoints:
+    """Zero-group-velocity points of one family, ascending in frequency (SI units).
+
+    Attributes
+    ----------
+    frequency : ndarray
+        Hz.
+    wavenumber : ndarray
+        rad/m (> 0).
+    mode : ndarray
+        n of each point's branch (its rank at that k); ``label`` as "F(2,1)" etc.
+    family, order
+        As in :class:`DispersionCurves`.
+    """
+
+    frequency: np.ndarray
+    wavenumber: np.ndarray
+    mode: np.ndarray
+    label: tuple
+    family: str = "longitudinal"
+    order: int = 0
+
+    def __len__(self) -> int:
+        return int(self.frequency.size)
+
+    def to_dict(self) -> dict:
+        """Plain-Python form (JSON-ready)."""
+        return {"family": self.family, "order": self.order,
+                "points": [{"mode": lab, "frequency_hz": float(f), "wavenumber_rad_m": float(k)}
+                           for lab, f, k in zip(self.label, self.frequency, self.wavenumber)]}

@@ -78,7 +78,7 @@ def det_mp(m, x, w, r):
 
 def det_scan(m, x, w, r):
     """The same construction in double precision (complex SciPy), scaled by positive
-    factors so its sign can be scanned at any size; x is an array."""
+    factors so its sign can be scanned at any size; x and w broadcast."""
     x = np.asarray(x, dtype=float)
     A = (r * w * w - x * x).astype(complex)
     B = (w * w - x * x).astype(complex)
@@ -130,3 +130,12 @@ def roots_at_w(m, r, w, *, x_max=None, points=40_000, dps=DPS):
             a, b = mpmath.mpf(x[i]), mpmath.mpf(x[i + 1])
             out.append(_bisect(f, a, b, f(a), tol))
     return out
+
+
+def count_w_at_x(m, r, x, w_max, points=40_000):
+    """How many roots D(x, w) = 0 have 0 < w < w_max at fixed x (sign changes of the scan
+    in w; the point w = x, where the oracle's division by B is 0/0, is stepped over)."""
+    ws = np.linspace(1e-4 * x * x, w_max, points)
+    ws = ws[np.abs(ws - x) > 1e-7 * x]
+    d = np.sign(det_scan(m, np.full(ws.shape, x), ws, r))
+    return int(np.sum(d[:-1] * d[1:] < 0))

@@ -1,0 +1,157 @@
+"""The other view of the traced branches: every frequency at given wavenumbers (what an
+eigen solver returns), and every zero-group-velocity point.
+
+Both reuse the branches the tracer follows in k (:func:`pochhammer._tracer._trace`): at
+fixed k the frequencies of one family are the eigenvalues of a self-adjoint problem,
+simple and ordered, so the n-th branch is the n-th frequency. A zero-group-velocity
+point is where a branch's slope dw/dx changes sign; the tracer locates each one between
+its samples, and it is polished here as the 2-D root of (D, dD/dx) in mpmath.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mpmath
+import numpy as np
+
+from . import _kernels as K
+from ._rod import poisson_ratio_of
+from ._torsional import bessel_j2_zeros
+from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NU_ZERO_TOL, RTOL, TracerError,
+                      _f11_start, _form, _mp_w, _trace, mp_determinant)
+
+__all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
+
+#: Decimal digits of the mpmath polish of each zero-group-velocity point.
+ZGV_DPS = 30
+
+
+def _torsional(x: np.ndarray, w_max: float):
+    cut = np.concatenate([[0.0], bessel_j2_zeros(w_max)])
+    w = np.sqrt(x[:, None] ** 2 + cut[None, :] ** 2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s = np.where(w > 0, x[:, None] / np.where(w > 0, w, 1.0), 1.0)
+    return w, s, np.ones_like(w, dtype=bool)
+
+
+def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: int = 0,
+                              torsional: bool = False, rtol: float = RTOL):
+    """Every branch's w (<= w_max) and dw/dx at each x (>= 0).
+
+    Returns (query, mode, w, slope, converged, residual), one entry per root, ordered by
+    query then w; ``mode`` is the rank of w at that x (n of L(0,n), T(0,n), F(m,n)).
+    """
+    if torsional:
+        W, S, C = _torsional(x, w_max)
+        R = np.zeros_like(W)
+    else:
+        if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
+            r = 0.5
+        br, tab = _trace(r, w_max, rtol=rtol, order=order)
+        form = _form(r, order)
+        W, S, C = K.values_at_x(x, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form,
+                                tab, NEWTON_TOL, MAX_ITER)
+        apart = np.zeros(W.shape, dtype=bool)
+        if order == 1:
+            apart[:, 0] = _f11_near_origin(r, x, W, S, C)
+        at0 = x == 0.0
+        if at0.any():  # the k = 0 values are the exact cutoffs (and the origin)
+            start = (br.cutoffs[1:] if form == K.FORM_NU0 else br.cutoffs)[:W.shape[1]]
+            W[at0, :start.size] = start
+            s0 = math.sqrt(2.0 * (1.0 + poisson_ratio_of(r))) if order == 0 else 0.0
+            S[at0, :start.size] = 0.0
+            if order == 0 and form != K.FORM_NU0:
+                S[at0, 0] = s0  # L(0,1) leaves the origin at c_0
+            C[at0, :start.size] = True
+        if form == K.FORM_NU0:  # the exact plane-wave line w = sqrt(2) x
+            W = np.concatenate([math.sqrt(2.0) * x[:, None], W], axis=1)
+            S = np.concatenate([np.full((x.size, 1), math.sqrt(2.0)), S], axis=1)
+            C = np.concatenate([np.ones((x.size, 1), dtype=bool), C], axis=1)
+            apart = np.concatenate([np.zeros((x.size, 1), dtype=bool), apart], axis=1)
+        R = np.where(apart, 0.0, _residuals(r, form, tab, x, np.where(apart, np.nan, W)))
+        C = C & ~(R > max(BACKWARD_TOL, rtol))
+        traced = W[:, 1:] if form == K.FORM_NU0 else W
+        for q in range(x.size):  # one symmetry class: branches never cross for k > 0
+            v = traced[q][np.isfinite(traced[q]) & (traced[q] <= w_max)]
+            if x[q] > 0 and np.any(np.diff(v) <= 0):
+                raise TracerError(f"branches are not strictly ordered at k a = {x[q]:.6g}: the "
+                                  "traced branches crossed (please report this input)")
+    ok = np.isfinite(W) & (W <= w_max)
+    q, b = np.nonzero(ok)
+    w, s, c, res = W[q, b], S[q, b], C[q, b], R[q, b]
+    idx = np.lexsort((w, q))
+    q, w, s, c, res = q[idx], w[idx], s[idx], c[idx], res[idx]
+    # rank at fixed k: count of roots at the same query below this one
+    first = np.searchsorted(q, q, side="left")
+    mode = np.arange(q.size) - first + 1
+    return q, mode, w, s, c, res
+
+
+def _f11_near_origin(r, x, W, S, C):
+    """F(1,1) below the x where the double determinant is trusted: Newton in w in mpmath
+    (to 1e-25, where the double residual would be noise). Returns the mask of x so solved."""
+    px, pw, ps = _f11_start(r)
+    low = (x > 0.0) & (x < px[-1])
+    for q in np.flatnonzero(low):
+        i = min(max(int(np.searchsorted(px, x[q])) - 1, 0), px.size - 2)
+        guess, _ = K._hermite(x[q], px[i], px[i + 1], pw[i], pw[i + 1], ps[i], ps[i + 1])
+        W[q, 0], S[q, 0], C[q, 0] = _mp_w(float(x[q]), max(guess, 1e-300), r, 60, 1)
+    return low
+
+
+def _residuals(r, form, tab, x, W):
+    """Backward error |D| / (|x D_x| + |w D_w|) of every finite entry (0 at x = 0)."""
+    R = np.zeros_like(W)
+    for q, b in zip(*np.nonzero(np.isfinite(W) & (x[:, None] > 0))):
+        D, Dx, Dw = K.det3(x[q], W[q, b], r, form, tab)
+        den = abs(x[q] * Dx) + abs(W[q, b] * Dw)
+        R[q, b] = abs(D) / den if den else (0.0 if D == 0 else math.inf)
+    if form == K.FORM_NU0:
+        R[:, 0] = 0.0  # the closed-form line
+    return R
+
+
+def zgv_dimensionless(r: float, w_max: float, *, order: int = 0, dps: int = ZGV_DPS):
+    """Every zero-group-velocity point with w <= w_max: (mode, x, w), ascending in w.
+
+    Each is the root of D = dD/dx = 0 polished at ``dps`` digits from the tracer's
+    location; ``mode`` is its rank at its k.
+    """
+    if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
+        r = 0.5
+    form = _form(r, order)
+    br, _ = _trace(r, w_max, rtol=RTOL, order=order)
+    out = []
+    for b in range(br.node_start.size - 1):
+        sl = slice(br.node_start[b], br.node_start[b + 1])
+        nx, nw, ns = br.nodes_x[sl], br.nodes_w[sl], br.nodes_s[sl]
+        for i in np.flatnonzero((ns == 0.0) & (nx > 0.0)):
+            x, w = _polish_zgv(r, float(nx[i]), float(nw[i]), order, dps)
+            if w <= w_max:
+                # rank at this k: the branch index, plus the plane-wave line if it is below
+                mode = b + 1 + int(form == K.FORM_NU0 and math.sqrt(2.0) * x < w)
+                out.append((mode, x, w))
+    out.sort(key=lambda t: t[2])
+    return out
+
+
+def _polish_zgv(r, x0, w0, order, dps):
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    rm = ctx.mpf(r)
+
+    def eqs(x, w):
+        D, Dx, Dw = mp_determinant(x, w, rm, ctx, order)
+        return D, Dx
+
+    try:
+        sol = ctx.findroot(eqs, (ctx.mpf(x0), ctx.mpf(w0)), tol=ctx.mpf(10) ** (-2 * dps + 10))
+    except (ValueError, ZeroDivisionError) as exc:
+        raise TracerError(f"the zero-group-velocity point near k a = {x0:.6g}, omega a/c_s = "
+                          f"{w0:.6g} did not converge in mpmath ({exc})") from None
+    x, w = float(sol[0]), float(sol[1])
+    if abs(x - x0) > 1e-6 * x0 or abs(w - w0) > 1e-6 * w0:
+        raise TracerError(f"the zero-group-velocity point near k a = {x0:.6g}, omega a/c_s = "
+                          f"{w0:.6g} moved to ({x:.6g}, {w:.6g}) in mpmath: not trusted")
+    return x, w
