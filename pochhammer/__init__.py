@@ -25,12 +25,13 @@ if TYPE_CHECKING:  # what the lazy names below resolve to (for type checkers and
                        modes_at, phase_velocity, zgv_points)
     from ._determinant import determinant
     from ._results import Branch, DispersionCurves, ModeSet, ZGVPoints
+    from ._shapes import ModeShape
     from ._tracer import RTOL, TracerError
 
 __all__ = [
     "Rod", "PAPER_ROD", "determinant", "modes_at", "dispersion", "phase_velocity",
     "group_velocity", "cutoff_frequencies", "frequencies_at", "zgv_points", "FAMILIES",
-    "DispersionCurves", "Branch", "ModeSet", "ZGVPoints", "TracerError", "RTOL",
+    "DispersionCurves", "Branch", "ModeSet", "ZGVPoints", "ModeShape", "TracerError", "RTOL",
 ]
 
 __version__ = "0.1.0"
@@ -42,7 +43,7 @@ _LAZY = {
     "group_velocity": "._api", "cutoff_frequencies": "._api", "frequencies_at": "._api",
     "zgv_points": "._api", "FAMILIES": "._api",
     "DispersionCurves": "._results", "Branch": "._results", "ModeSet": "._results",
-    "ZGVPoints": "._results",
+    "ZGVPoints": "._results", "ModeShape": "._shapes",
     "TracerError": "._tracer", "RTOL": "._tracer",
 }
 

@@ -137,7 +137,7 @@ def modes_at(rod: Rod, frequency: float, *, family: str = "longitudinal", order:
                       family=family, order=order)
     k, vp, vg = _si(rod, roots, family)
     return ModeSet(f, k, vp, vg, roots.mode, tuple(mode_label(family, order, n) for n in roots.mode),
-                   roots.converged, roots.residual, tuple(roots.reason), family, order)
+                   roots.converged, roots.residual, tuple(roots.reason), family, order, rod)
 
 
 def dispersion(rod: Rod, frequencies, *, family: str = "longitudinal", order: int = 0,

@@ -51,6 +51,8 @@ class ModeSet:
         "longitudinal", "torsional" or "flexural".
     order : int
         Circumferential order m (0 for L and T).
+    rod : Rod or None
+        The rod (needed by :meth:`mode_shape` and :attr:`energy_velocity`).
     """
 
     frequency: float
@@ -64,9 +66,63 @@ class ModeSet:
     reason: tuple = ()
     family: str = "longitudinal"
     order: int = 0
+    rod: Rod | None = None
 
     def __len__(self) -> int:
         return int(self.wavenumber.size)
+
+    def _root(self, i: int):
+        from .checks import require_integer
+
+        i = require_integer("i", i, minimum=0)
+        if i >= len(self):
+            raise IndexError(f"i={i} is out of range: this ModeSet holds {len(self)} roots")
+        if self.rod is None:
+            raise ValueError("this ModeSet has no rod; make it with pochhammer.modes_at")
+        rod = self.rod
+        return i, rod, self.wavenumber[i] * rod.radius, 2 * math.pi * self.frequency * rod.radius / rod.c_s
+
+    def mode_shape(self, i: int, r=None):
+        """Displacements and stresses of root ``i`` over the radius: a
+        :class:`pochhammer.ModeShape`.
+
+        ``r``: radii, m, in [0, a] (default 201 points from the axis to the surface).
+        The profile is built from the null vector of the traction matrix at the root
+        (see :mod:`pochhammer._shapes` for the fields and the normalisation).
+        """
+        from ._shapes import ModeShape, mode_shape_dimensionless
+        from .checks import as_float_array
+
+        i, rod, x, w = self._root(i)
+        a = rod.radius
+        rr = np.linspace(0.0, a, 201) if r is None else as_float_array("r", r, minimum=0.0)
+        if np.any(rr > a * (1 + 1e-12)):
+            raise ValueError(f"r holds {float(rr.max())!r} m, outside the rod (radius {a!r} m)")
+        (U, V, W), st, trac = mode_shape_dimensionless(self.family, self.order, x, w,
+                                                       rod.speed_ratio_squared, rr / a)
+        mu = rod.shear_modulus / a  # stress per metre of displacement
+        return ModeShape(rr, U, V, W, mu * st["rr"], mu * st["rt"], mu * st["rz"], mu * st["tt"],
+                         mu * st["zz"], mu * st["tz"], self.label[i], self.frequency,
+                         float(self.wavenumber[i]), float(trac))
+
+    @property
+    def energy_velocity(self) -> np.ndarray:
+        """Energy velocity c_e (m/s) of every root: axial power flux over stored energy,
+        by quadrature of the mode shape. For these lossless modes it equals the group
+        velocity (a check of shapes, stresses and slopes alike); at a cutoff (k = 0) the
+        flux and c_e vanish."""
+        from ._shapes import energy_velocity_dimensionless
+
+        out = np.empty(len(self))
+        for i in range(len(self)):
+            _, rod, x, w = self._root(i)
+            if w == 0.0:  # omega = 0: the limit along the branch, as for group_velocity
+                out[i] = self.group_velocity[i]
+                continue
+            ce, _ = energy_velocity_dimensionless(self.family, self.order, x, w,
+                                                  rod.speed_ratio_squared)
+            out[i] = ce * rod.c_s
+        return out
 
 
 @dataclass(frozen=True)
