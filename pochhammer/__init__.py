@@ -17,6 +17,7 @@ and the command line live in the subpackages :mod:`pochhammer.study` and
 from importlib import import_module
 from typing import TYPE_CHECKING
 
+from ._pipe import Pipe
 from ._rod import Rod
 from .knak2022 import ROD as PAPER_ROD
 
@@ -29,7 +30,7 @@ if TYPE_CHECKING:  # what the lazy names below resolve to (for type checkers and
     from ._tracer import RTOL, TracerError
 
 __all__ = [
-    "Rod", "PAPER_ROD", "determinant", "modes_at", "dispersion", "phase_velocity",
+    "Rod", "Pipe", "PAPER_ROD", "determinant", "modes_at", "dispersion", "phase_velocity",
     "group_velocity", "cutoff_frequencies", "frequencies_at", "zgv_points", "FAMILIES",
     "DispersionCurves", "Branch", "ModeSet", "ZGVPoints", "ModeShape", "TracerError", "RTOL",
 ]

@@ -10,7 +10,7 @@ from scipy import special
 from ._results import Branch, DispersionCurves, ModeSet, ZGVPoints
 from ._rod import Rod
 from ._flexural import cutoffs_flexural
-from ._torsional import bessel_j2_zeros
+from ._torsional import torsional_zeros
 from ._tracer import MAX_ITER, RTOL, Roots, TracerError, cutoffs_dimensionless, solve_roots
 from .checks import as_float_array, require_finite, require_integer, require_positive
 
@@ -21,10 +21,23 @@ __all__ = ["FAMILIES", "modes_at", "dispersion", "phase_velocity", "group_veloci
 FAMILIES = ("longitudinal", "torsional", "flexural")
 
 
-def _check_rod(rod) -> Rod:
+def _check_rod(rod, family: str = "longitudinal"):
+    """A Rod, or a Pipe for the families traced for pipes so far (torsional)."""
+    from ._pipe import Pipe
+
+    if isinstance(rod, Pipe):
+        if family != "torsional":
+            raise ValueError(f"family={family!r} is not available for a Pipe yet: its torsional "
+                             "modes T(0,n) are (family='torsional'); for the longitudinal and "
+                             "flexural modes of a pipe see pochhammer.bench.collocation")
+        return rod
     if not isinstance(rod, Rod):
-        raise TypeError(f"rod={rod!r} must be a pochhammer.Rod")
+        raise TypeError(f"rod={rod!r} must be a pochhammer.Rod or pochhammer.Pipe")
     return rod
+
+
+def _eta(rod) -> float:
+    return getattr(rod, "radius_ratio", 0.0)
 
 
 def _check_family(family, order) -> int:
@@ -62,7 +75,7 @@ def _roots(rod: Rod, frequencies, rtol, precision, dps, strict, progress=False,
                          f"{rod.c_s!r} m/s its omega a/c_s overflows a double")
     return f, solve_roots(rod.speed_ratio_squared, w, rtol=rtol, precision=precision, dps=dps,
                           strict=strict, progress=progress, maxiter=maxiter, order=order,
-                          torsional=family == "torsional")
+                          torsional=family == "torsional", eta=_eta(rod))
 
 
 #: Phase speed (m/s) of the lowest mode at omega = 0, its long-wave limit: L(0,1) at c_0,
@@ -133,7 +146,7 @@ def modes_at(rod: Rod, frequency: float, *, family: str = "longitudinal", order:
     """
     f = require_finite("frequency", frequency)
     order = _check_family(family, order)
-    _, roots = _roots(_check_rod(rod), [f], rtol, precision, dps, strict, maxiter=maxiter,
+    _, roots = _roots(_check_rod(rod, family), [f], rtol, precision, dps, strict, maxiter=maxiter,
                       family=family, order=order)
     k, vp, vg = _si(rod, roots, family)
     return ModeSet(f, k, vp, vg, roots.mode, tuple(mode_label(family, order, n) for n in roots.mode),
@@ -163,8 +176,8 @@ def dispersion(rod: Rod, frequencies, *, family: str = "longitudinal", order: in
     >>> [b.label for b in curves.branches]
     ['L(0,1)']
     """
-    rod = _check_rod(rod)
     order = _check_family(family, order)
+    rod = _check_rod(rod, family)
     f, roots = _roots(rod, frequencies, rtol, precision, dps, strict, progress, maxiter,
                       family, order)
     k, vp, vg = _si(rod, roots, family)
@@ -183,7 +196,7 @@ def dispersion(rod: Rod, frequencies, *, family: str = "longitudinal", order: in
 def _forward(rod, frequencies, mode, rtol, which, family, order):
     require_integer("mode", mode, minimum=1)  # n of L(0,n), T(0,n), F(m,n)
     order = _check_family(family, order)
-    f, roots = _roots(_check_rod(rod), frequencies, rtol, "double", 30, True, family=family,
+    f, roots = _roots(_check_rod(rod, family), frequencies, rtol, "double", 30, True, family=family,
                       order=order)
     k, vp, vg = _si(rod, roots, family)
     out = np.full(f.size, np.nan)
@@ -237,8 +250,8 @@ def cutoff_frequencies(rod: Rod, count: int, *, family: str = "longitudinal", or
     >>> why
     ('axial shear', 'plane strain')
     """
-    rod = _check_rod(rod)
     order = _check_family(family, order)
+    rod = _check_rod(rod, family)
     count = require_integer("count", count, minimum=1)
     r = rod.speed_ratio_squared
     w_lim = 4.0 * count + 8.0
@@ -249,7 +262,7 @@ def cutoff_frequencies(rod: Rod, count: int, *, family: str = "longitudinal", or
             w = cutoffs_dimensionless(r, w_lim)
             why = np.where(np.isin(w, shear), "shear", "dilatational")
         elif family == "torsional":
-            w = bessel_j2_zeros(w_lim)
+            w = torsional_zeros(_eta(rod), w_lim)
             why = np.full(w.size, "shear")
         else:
             w, why = cutoffs_flexural(r, order, w_lim)
@@ -291,8 +304,8 @@ def frequencies_at(rod: Rod, wavenumbers, *, fmax: float, family: str = "longitu
     """
     from ._kview import frequencies_dimensionless
 
-    rod = _check_rod(rod)
     order = _check_family(family, order)
+    rod = _check_rod(rod, family)
     kq = as_float_array("wavenumbers", wavenumbers, minimum=0.0)
     fmax = require_finite("fmax", fmax)
     if not fmax > 0:
@@ -304,7 +317,7 @@ def frequencies_at(rod: Rod, wavenumbers, *, fmax: float, family: str = "longitu
     rtol = require_positive("rtol", rtol)
     q, mode, w, slope, conv, res = frequencies_dimensionless(
         rod.speed_ratio_squared, x, _w_of(rod, "fmax", fmax), order=order,
-        torsional=family == "torsional", rtol=rtol)
+        torsional=family == "torsional", rtol=rtol, eta=_eta(rod))
     if not conv.all():
         i = int(np.flatnonzero(~conv)[0])
         raise TracerError(f"{mode_label(family, order, int(mode[i]))} at k = {kq[q[i]]!r} rad/m did "
@@ -342,8 +355,8 @@ def zgv_points(rod: Rod, *, fmax: float, family: str = "longitudinal", order: in
     """
     from ._kview import zgv_dimensionless
 
-    rod = _check_rod(rod)
     order = _check_family(family, order)
+    rod = _check_rod(rod, family)
     fmax = require_finite("fmax", fmax)
     if not fmax > 0:
         raise ValueError(f"fmax={fmax!r} Hz must be > 0")

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import _kernels as K
 from ._rod import poisson_ratio_of
-from ._torsional import bessel_j2_zeros
+from ._torsional import torsional_zeros
 from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NU_ZERO_TOL, RTOL, TracerError,
                       _f11_start, _form, _mp_w, _trace, mp_determinant)
 
@@ -27,8 +27,8 @@ __all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
 ZGV_DPS = 30
 
 
-def _torsional(x: np.ndarray, w_max: float):
-    cut = np.concatenate([[0.0], bessel_j2_zeros(w_max)])
+def _torsional(x: np.ndarray, w_max: float, eta: float):
+    cut = np.concatenate([[0.0], torsional_zeros(eta, w_max)])
     w = np.sqrt(x[:, None] ** 2 + cut[None, :] ** 2)
     with np.errstate(invalid="ignore", divide="ignore"):
         s = np.where(w > 0, x[:, None] / np.where(w > 0, w, 1.0), 1.0)
@@ -36,14 +36,14 @@ def _torsional(x: np.ndarray, w_max: float):
 
 
 def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: int = 0,
-                              torsional: bool = False, rtol: float = RTOL):
+                              torsional: bool = False, rtol: float = RTOL, eta: float = 0.0):
     """Every branch's w (<= w_max) and dw/dx at each x (>= 0).
 
     Returns (query, mode, w, slope, converged, residual), one entry per root, ordered by
     query then w; ``mode`` is the rank of w at that x (n of L(0,n), T(0,n), F(m,n)).
     """
     if torsional:
-        W, S, C = _torsional(x, w_max)
+        W, S, C = _torsional(x, w_max, eta)
         R = np.zeros_like(W)
     else:
         if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:

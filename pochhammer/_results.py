@@ -80,6 +80,9 @@ class ModeSet:
         if self.rod is None:
             raise ValueError("this ModeSet has no rod; make it with pochhammer.modes_at")
         rod = self.rod
+        if hasattr(rod, "inner_radius"):
+            raise ValueError("mode shapes and energy velocity of a Pipe are not available yet "
+                             "(its T(0,n) modes have c_e = c_g exactly: see group_velocity)")
         return i, rod, self.wavenumber[i] * rod.radius, 2 * math.pi * self.frequency * rod.radius / rod.c_s
 
     def mode_shape(self, i: int, r=None):
@@ -213,13 +216,19 @@ class DispersionCurves:
         return path
 
     def to_dict(self) -> dict:
-        """Plain-Python form (JSON-ready); infinite phase speeds become None."""
+        """Plain-Python form (JSON-ready); infinite phase speeds become None. A pipe is
+        written under "pipe" with both radii, a rod under "rod"."""
         rod = self.rod
+        material = {"density_kg_m3": rod.density, "youngs_modulus_pa": rod.youngs_modulus,
+                    "poisson_ratio": rod.poisson_ratio, "c_p_m_s": rod.c_p, "c_s_m_s": rod.c_s,
+                    "c_bar_m_s": rod.c_bar, "c_rayleigh_m_s": rod.c_rayleigh}
+        if hasattr(rod, "inner_radius"):
+            geometry = {"pipe": {"inner_radius_m": rod.inner_radius,
+                                 "outer_radius_m": rod.outer_radius, **material}}
+        else:
+            geometry = {"rod": {"radius_m": rod.radius, **material}}
         return {
-            "rod": {"radius_m": rod.radius, "density_kg_m3": rod.density,
-                    "youngs_modulus_pa": rod.youngs_modulus, "poisson_ratio": rod.poisson_ratio,
-                    "c_p_m_s": rod.c_p, "c_s_m_s": rod.c_s, "c_bar_m_s": rod.c_bar,
-                    "c_rayleigh_m_s": rod.c_rayleigh},
+            **geometry,
             "family": self.family,
             "order": self.order,
             **({} if self.wavenumbers is None

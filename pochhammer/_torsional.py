@@ -24,7 +24,7 @@ import math
 import numpy as np
 from scipy import special
 
-__all__ = ["bessel_j2_zeros", "torsional_roots"]
+__all__ = ["bessel_j2_zeros", "torsional_zeros", "torsional_roots"]
 
 
 @functools.lru_cache(maxsize=16)
@@ -41,21 +41,39 @@ def bessel_j2_zeros(w_limit: float) -> np.ndarray:
     return z[z <= w_limit]
 
 
-def torsional_roots(w: np.ndarray, *, precision: str = "double", dps: int = 30):
-    """Every T(0,n) root at the dimensionless frequencies ``w`` (>= 0), as a Roots.
-
-    A query exactly at a cutoff gets its k = 0 root (as for L(0,n)). With
-    ``precision="mpmath"`` the zeros of J2 and x come from mpmath at ``dps`` digits.
-    """
-    from ._tracer import Roots
-
-    w = np.asarray(w, dtype=float)
-    zeros = bessel_j2_zeros(float(w.max()) if w.size else 0.0)
+def torsional_zeros(eta: float, w_limit: float, *, precision: str = "double", dps: int = 30):
+    """The shear roots beta b of T(0,n), n >= 2, up to ``w_limit``: zeros of J2 for a
+    solid rod (eta = 0), of the Bessel cross product for a pipe (pochhammer._pipe)."""
+    if eta == 0.0:
+        zeros = bessel_j2_zeros(w_limit)
+    else:
+        from ._pipe import torsional_pipe_zeros
+        zeros = torsional_pipe_zeros(eta, w_limit)
     if precision == "mpmath" and zeros.size:
         import mpmath
 
         with mpmath.workdps(dps):
-            zeros = np.array([float(mpmath.besseljzero(2, n + 1)) for n in range(zeros.size)])
+            if eta == 0.0:
+                zeros = np.array([float(mpmath.besseljzero(2, n + 1)) for n in range(zeros.size)])
+            else:
+                e = mpmath.mpf(eta)
+                f = lambda q: (mpmath.besselj(2, q * e) * mpmath.bessely(2, q)  # noqa: E731
+                               - mpmath.besselj(2, q) * mpmath.bessely(2, q * e))
+                zeros = np.array([float(mpmath.findroot(f, mpmath.mpf(z))) for z in zeros])
+    return zeros
+
+
+def torsional_roots(w: np.ndarray, *, precision: str = "double", dps: int = 30, eta: float = 0.0):
+    """Every T(0,n) root at the dimensionless frequencies ``w`` (>= 0), as a Roots, for a
+    solid rod (``eta`` 0) or a pipe of radius ratio ``eta``.
+
+    A query exactly at a cutoff gets its k = 0 root (as for L(0,n)). With
+    ``precision="mpmath"`` the shear roots come from mpmath at ``dps`` digits.
+    """
+    from ._tracer import Roots
+
+    w = np.asarray(w, dtype=float)
+    zeros = torsional_zeros(eta, float(w.max()) if w.size else 0.0, precision=precision, dps=dps)
     cut = np.concatenate([[0.0], zeros])
     query, mode, x, slope, res = [], [], [], [], []
     for q, wq in enumerate(w):
@@ -68,7 +86,7 @@ def torsional_roots(w: np.ndarray, *, precision: str = "double", dps: int = 30):
             x.append(xq)
             # c_g / c_s = dw/dx = x / w; T(0,1) at w = 0 leaves the origin at c_s
             slope.append(xq / wq if wq > 0 else 1.0)
-            res.append(_backward_error(xq, wq) if n else 0.0)
+            res.append(_backward_error(xq, wq, eta) if n else 0.0)
     n = len(query)
     query, mode, x = np.asarray(query, dtype=np.int64), np.asarray(mode, dtype=np.int64), np.asarray(x)
     idx = np.lexsort((x, query))
@@ -77,11 +95,18 @@ def torsional_roots(w: np.ndarray, *, precision: str = "double", dps: int = 30):
                  np.full(n, "", dtype=object))
 
 
-def _backward_error(x: float, w: float) -> float:
-    """|D| / (|x D_x| + |w D_w|) of D = J2(beta a), beta a = sqrt(w^2 - x^2)."""
+def _backward_error(x: float, w: float, eta: float = 0.0) -> float:
+    """|D| / (|x D_x| + |w D_w|) of D(beta b) (J2, or the pipe's cross product),
+    beta b = sqrt(w^2 - x^2)."""
     b = math.sqrt(max(w * w - x * x, 0.0))
     if b == 0.0:
         return 0.0
-    d = abs(special.jv(1, b) - 2.0 * special.jv(2, b) / b)  # |J2'|
-    den = d * (x * x + w * w) / b
-    return abs(float(special.jv(2, b))) / den if den else math.inf
+    if eta == 0.0:
+        D, d = special.jv(2, b), special.jvp(2, b)
+    else:
+        e = eta
+        D = special.jv(2, b * e) * special.yv(2, b) - special.jv(2, b) * special.yv(2, b * e)
+        d = (e * special.jvp(2, b * e) * special.yv(2, b) + special.jv(2, b * e) * special.yvp(2, b)
+             - special.jvp(2, b) * special.yv(2, b * e) - e * special.jv(2, b) * special.yvp(2, b * e))
+    den = abs(d) * (x * x + w * w) / b
+    return abs(float(D)) / den if den else math.inf

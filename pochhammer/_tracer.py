@@ -510,10 +510,12 @@ def _f11_low(r: float, wt: np.ndarray, options: dict):
 
 def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str = "double",
                 dps: int = 30, strict: bool = True, progress: bool | None = False,
-                maxiter: int = MAX_ITER, order: int = 0, torsional: bool = False) -> Roots:
+                maxiter: int = MAX_ITER, order: int = 0, torsional: bool = False,
+                eta: float = 0.0) -> Roots:
     """Every L(0,n) root (``order`` 0) or F(order,n) root (``order`` >= 1) of the solid
     rod at the dimensionless frequencies ``w`` (>= 0); with ``torsional``, the exact
-    T(0,n) roots instead (:mod:`pochhammer._torsional`).
+    T(0,n) roots instead (:mod:`pochhammer._torsional`), of a pipe of radius ratio
+    ``eta`` if it is not 0.
 
     ``maxiter``: iteration cap of each root's Newton iteration (and of its mpmath polish);
     a root that does not meet ``rtol`` within it is flagged (``converged`` False) and,
@@ -533,7 +535,9 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     order = require_integer("order", order, minimum=0)
     if torsional:
         from ._torsional import torsional_roots
-        return torsional_roots(w, precision=precision, dps=dps)
+        return torsional_roots(w, precision=precision, dps=dps, eta=eta)
+    if eta != 0.0:
+        raise ValueError("only the torsional family of a pipe is traced so far")
     if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
         r = 0.5
     _check_memory(r, w, order)

@@ -90,6 +90,9 @@ def _build_parser() -> argparse.ArgumentParser:
     m.add_argument("--order", type=int, default=None,
                    help="circumferential order m: 0 for longitudinal and torsional, >= 1 for "
                         "flexural (default 0, or 1 for flexural)")
+    m.add_argument("--inner-radius", type=float, default=None,
+                   help="inner radius, m: a pipe with outer radius --radius (so far its "
+                        "torsional family only)")
     g = c.add_argument_group("frequencies (Hz)")
     g.add_argument("--fmin", type=float, default=0.0, help="lowest frequency, Hz (default %(default)s)")
     g.add_argument("--fmax", type=float, default=300e3, help="highest frequency, Hz (default %(default)s)")
@@ -174,9 +177,12 @@ def _frequencies(args) -> np.ndarray:
 
 
 def _cmd_curves(args) -> int:
-    from . import RTOL, dispersion
+    from . import RTOL, Pipe, dispersion
 
     rod = _rod(args)
+    if args.inner_radius is not None:
+        rod = Pipe(inner_radius=args.inner_radius, outer_radius=args.radius, density=args.density,
+                   youngs_modulus=args.youngs_modulus, poisson_ratio=args.poisson_ratio)
     f = _frequencies(args)
     if args.dps < 16:
         raise ValueError(f"--dps={args.dps} must be >= 16 (decimal digits for mpmath)")
@@ -186,7 +192,9 @@ def _cmd_curves(args) -> int:
     curves = dispersion(rod, f, family=args.family, order=order,
                         rtol=RTOL if args.rtol is None else args.rtol,
                         precision=args.precision, dps=args.dps, progress=None)
-    print(f"rod: a = {rod.radius:g} m, rho = {rod.density:g} kg/m^3, E = {rod.youngs_modulus:g} Pa, "
+    shape = (f"pipe: a = {rod.inner_radius:g} m, b = {rod.outer_radius:g} m"
+             if args.inner_radius is not None else f"rod: a = {rod.radius:g} m")
+    print(f"{shape}, rho = {rod.density:g} kg/m^3, E = {rod.youngs_modulus:g} Pa, "
           f"nu = {rod.poisson_ratio:g}")
     print(f"speeds (m/s): c_p = {rod.c_p:.2f}, c_s = {rod.c_s:.2f}, c_0 = {rod.c_bar:.2f}, "
           f"c_R = {rod.c_rayleigh:.2f}")
@@ -203,7 +211,7 @@ def _cmd_curves(args) -> int:
         print(f"wrote {curves.to_json(args.json)}")
     if args.plot:
         _save_plot(args.plot, lambda fig: curves.plot(ax=fig.subplots(2, 1, sharex=True)),
-                   f"{curves.family_label} of a rod, a = {rod.radius * 1e3:g} mm, "
+                   f"{curves.family_label} of a {shape.split(':')[0]}, b = {rod.radius * 1e3:g} mm, "
                    f"nu = {rod.poisson_ratio:g}",
                    size=(7, 6.4))
     return 0
