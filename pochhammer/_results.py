@@ -252,18 +252,24 @@ class DispersionCurves:
 
     def plot(self, ax=None, *, quantity: str = "both", x_axis: str = "frequency",
              max_speed: float | None = None):
-        """Plot phase and/or group velocity of every branch.
+        """Plot phase and/or group velocity of every branch, each on its own axis.
+
+        Each branch is drawn in the order of its wavenumber, so a backward-wave branch
+        folds back through its zero-group-velocity point; its backward part (negative
+        group velocity) is drawn dashed.
 
         Parameters
         ----------
         ax : matplotlib Axes or sequence of two Axes, optional
             Where to draw; new axes are made if omitted.
         quantity : {"both", "phase", "group"}
-        x_axis : {"frequency", "dimensionless"}
-            Frequency in kHz, or omega a / c_s.
+        x_axis : {"frequency", "dimensionless", "fd"}
+            Frequency in kHz; omega b / c_s (b the outer radius); or frequency times
+            thickness in MHz mm (the wall for a pipe, the diameter for a rod: the axis of
+            DISPERSE and the Dispersion Calculator).
         max_speed : float, optional
-            Upper limit of the velocity axis, m/s (default 2.5 c_p, since phase speeds
-            diverge at cutoffs).
+            Upper limit of the phase-velocity axis, m/s (default 2.5 c_p, since phase
+            speeds diverge at cutoffs).
 
         Returns
         -------
@@ -273,8 +279,8 @@ class DispersionCurves:
 
         if quantity not in ("both", "phase", "group"):
             raise ValueError(f"quantity={quantity!r} must be 'both', 'phase' or 'group'")
-        if x_axis not in ("frequency", "dimensionless"):
-            raise ValueError(f"x_axis={x_axis!r} must be 'frequency' or 'dimensionless'")
+        if x_axis not in ("frequency", "dimensionless", "fd"):
+            raise ValueError(f"x_axis={x_axis!r} must be 'frequency', 'dimensionless' or 'fd'")
         kinds = ["phase", "group"] if quantity == "both" else [quantity]
         if ax is None:
             _, axes = plt.subplots(len(kinds), 1, figsize=(7, 3.2 * len(kinds)), sharex=True,
@@ -284,20 +290,38 @@ class DispersionCurves:
             axes = list(np.atleast_1d(ax))
             if len(axes) != len(kinds):
                 raise ValueError(f"ax holds {len(axes)} axes; quantity={quantity!r} needs {len(kinds)}")
-        scale = 1e-3 if x_axis == "frequency" else 2 * np.pi * self.rod.radius / self.rod.c_s
-        xlabel = "frequency f (kHz)" if x_axis == "frequency" else r"$\omega a / c_s$"
-        top = max_speed if max_speed is not None else 2.5 * self.rod.c_p
+        rod = self.rod
+        if x_axis == "frequency":
+            scale, xlabel = 1e-3, "frequency f (kHz)"
+        elif x_axis == "dimensionless":
+            scale, xlabel = 2 * np.pi * rod.radius / rod.c_s, r"$\omega b / c_s$"
+        else:
+            d = getattr(rod, "thickness", 2.0 * rod.radius)
+            scale = 1e-6 * d * 1e3
+            xlabel = ("frequency × wall thickness (MHz·mm)" if hasattr(rod, "thickness")
+                      else "frequency × diameter (MHz·mm)")
+        top = max_speed if max_speed is not None else 2.5 * rod.c_p
         lines = []
         for kind, a in zip(kinds, axes):
-            for b in self.branches:
+            for i, b in enumerate(self.branches):
                 v = b.phase_velocity if kind == "phase" else b.group_velocity
-                lines += a.plot(b.frequency * scale, v, lw=1.2, label=b.label)
+                color = f"C{i % 10}"
+                lines += a.plot(b.frequency * scale, v, lw=1.2, color=color, label=b.label)
+                back = np.where(b.group_velocity < 0, v, np.nan)
+                if np.isfinite(back).any():
+                    lines += a.plot(b.frequency * scale, back, lw=2.4, ls="--", color=color)
             a.set_ylabel(f"{kind} velocity (m/s)")
-            a.set_ylim(min(0.0, min((b.group_velocity.min() for b in self.branches),
-                                    default=0.0)) if kind == "group" else 0.0, top)
+            low = min((float(np.min(b.group_velocity)) for b in self.branches), default=0.0)
+            a.set_ylim(min(0.0, 1.05 * low) if kind == "group" else 0.0,
+                       top if kind == "phase" else 1.1 * max(rod.c_p, rod.c_s))
+            if kind == "group" and low < 0:
+                a.axhline(0.0, color="0.5", lw=0.6)
             a.grid(alpha=0.3)
         axes[-1].set_xlabel(xlabel)
         axes[0].legend(fontsize=7, ncol=4, loc="upper right")
+        if any(np.any(b.group_velocity < 0) for b in self.branches):
+            axes[-1].text(0.01, 0.02, "dashed: backward wave (negative group velocity)",
+                          transform=axes[-1].transAxes, fontsize=7, color="0.3")
         return lines
 
 

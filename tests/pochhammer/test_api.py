@@ -92,7 +92,8 @@ def test_plot_returns_labelled_artists():
 
     curves = ph.dispersion(ROD, np.linspace(0, 1.2e6, 41))
     lines = curves.plot()
-    assert len(lines) == 2 * len(curves.branches)
+    # one labelled line per branch and axis (the dashed backward parts carry no label)
+    assert sum(line.get_label().startswith("L(0,") for line in lines) == 2 * len(curves.branches)
     fig = plt.gcf()
     labels = [ax.get_ylabel() for ax in fig.axes]
     assert labels == ["phase velocity (m/s)", "group velocity (m/s)"]

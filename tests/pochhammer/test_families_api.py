@@ -98,3 +98,20 @@ def test_cli_curves_families(tmp_path, capsys):
     assert main(["curves", "--family", "torsional", "--order", "1"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "order=1" in err
+
+
+def test_plot_axes_and_backward_branch_dashed():
+    from matplotlib.figure import Figure
+
+    curves = ph.dispersion(ph.PAPER_ROD, np.linspace(225e3, 240e3, 61), family="flexural", order=2)
+    fig = Figure()
+    lines = curves.plot(fig.subplots(2, 1), x_axis="fd")
+    assert any(line.get_linestyle() == "--" for line in lines)  # F(2,1)'s backward part
+    assert "MHz" in fig.axes[1].get_xlabel()
+    pipe = ph.Pipe(inner_radius=0.04, outer_radius=0.05, density=7850.0, youngs_modulus=200e9,
+                   poisson_ratio=0.3)
+    fig = Figure()
+    ph.dispersion(pipe, np.linspace(0, 400e3, 11), family="torsional").plot(fig.subplots(2, 1), x_axis="fd")
+    assert "wall thickness" in fig.axes[1].get_xlabel()
+    with pytest.raises(ValueError, match="x_axis"):
+        curves.plot(x_axis="wavenumber")
