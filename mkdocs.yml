@@ -13,6 +13,7 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - Theory: theory.md
+  - Mode families and pipes: families.md
   - Numerical method: method.md
   - The DEM chain: dem.md
   - The study reproduced: study.md

@@ -364,7 +364,7 @@ class ModeShape:
         a0.set_title(f"{self.label}, {self.frequency / 1e3:.4g} kHz")
         a0.legend(fontsize=8)
         for name in ("rr", "rtheta", "rz", "thetatheta", "zz", "thetaz"):
-            sym = name.replace("theta", r"\theta")
+            sym = name.replace("theta", r"\theta ")
             lines += a1.plot(rr, getattr(self, "sigma_" + name) / 1e9, label=rf"$\sigma_{{{sym}}}$")
         a1.set_xlabel("r (mm)")
         a1.set_ylabel("stress (GPa per m of displacement)")
