@@ -36,6 +36,7 @@ M. Onoe, Rep. Inst. Ind. Sci. Univ. Tokyo 5 (1955).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -162,7 +163,16 @@ def cutoffs_flexural(r: float, m: int, w_limit: float):
 
     Returns ``(w, factor)``: ascending cutoffs and, for each, "axial shear" (J_m'(w) = 0)
     or "plane strain". The origin (F(1,1), a rigid translation at w = 0) is not listed.
+    Computed once per (r, m) up to the next power of two of ``w_limit`` (read-only arrays).
     """
+    limit = 2.0 ** math.ceil(math.log2(max(float(w_limit), 8.0)))
+    w, factor = _cutoffs_flexural(float(r), int(m), limit)
+    keep = w <= w_limit
+    return w[keep], factor[keep]
+
+
+@functools.lru_cache(maxsize=128)
+def _cutoffs_flexural(r: float, m: int, w_limit: float):
     from scipy.optimize import brentq, minimize_scalar
 
     n = int(w_limit / math.pi) + 3
@@ -193,7 +203,10 @@ def cutoffs_flexural(r: float, m: int, w_limit: float):
     w = np.concatenate([shear, roots])
     factor = np.array(["axial shear"] * shear.size + ["plane strain"] * roots.size, dtype=object)
     order = np.argsort(w, kind="stable")
-    return w[order], factor[order]
+    w, factor = w[order], factor[order]
+    w.flags.writeable = False
+    factor.flags.writeable = False
+    return w, factor
 
 
 def mp_g_set(ctx, z, m: int):

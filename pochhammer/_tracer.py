@@ -472,14 +472,15 @@ def hutchinson_a2(nu: float) -> float:
     return (1.0 + 2.0 * (1.0 + nu) / kappa) / 8.0
 
 
-def _f11_low(r: float, wt: np.ndarray, options: dict):
+def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None = None):
     """F(1,1) at the frequencies ``wt`` below the x where the double-precision
     determinant is trusted (:func:`_f11_start`): towards the origin it loses about
     2-3 log10(1/x) digits more than elsewhere, since its P and SV fields become dependent
     as omega -> 0 and w ~ x^2 is far smaller than x there. Where x <= X_SERIES_FLEXURAL
     the Euler-Bernoulli series with Hutchinson's second order; elsewhere Newton in mpmath
-    from the mpmath nodes of the branch, with enough digits for the cancellation.
-    Returns (x, dw/dx, converged, residual, reason)."""
+    from ``guess`` (the double-precision root, if given and positive: near x_d it is
+    good to ~1e-13, so one or two steps do) or from the mpmath nodes of the branch, with
+    enough digits for the cancellation. Returns (x, dw/dx, converged, residual, reason)."""
     nu = poisson_ratio_of(r)
     c0 = math.sqrt(2.0 * (1.0 + nu))
     a2 = hutchinson_a2(nu)
@@ -496,10 +497,12 @@ def _f11_low(r: float, wt: np.ndarray, options: dict):
     rtol, maxiter = options["rtol"], options["maxiter"]
     mp_dps = options["dps"] if options["precision"] == "mpmath" else 0
     for i in np.flatnonzero(~series):
-        guess = float(np.interp(math.sqrt(wt[i]), np.sqrt(pw), px))  # x ~ sqrt(w) near 0
-        noise = float(_f11_noise(r, np.array([guess]), wt[i:i + 1])[0])
+        x0 = float(np.interp(math.sqrt(wt[i]), np.sqrt(pw), px))  # x ~ sqrt(w) near 0
+        if guess is not None and np.isfinite(guess[i]) and abs(guess[i] - x0) < 0.1 * x0:
+            x0 = float(guess[i])
+        noise = float(_f11_noise(r, np.array([x0]), wt[i:i + 1])[0])
         dps = max(mp_dps, RESCUE_DPS + int(max(0.0, math.log10(noise / 1e-16))) + 5)
-        xi, si, ok, ri = _mp_polish(guess, float(wt[i]), r, dps, int(maxiter),
+        xi, si, ok, ri = _mp_polish(x0, float(wt[i]), r, dps, int(maxiter),
                                     tol=1e-3 * rtol, order=1, max_shift=0.2)
         ok = ok and ri <= max(BACKWARD_TOL, rtol)
         x[i], slope[i], conv[i], res[i] = xi, si, ok, ri
@@ -569,7 +572,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
         apart[low] = True
         (x[low], slope[low], conv[low], res[low],
          reason[low]) = _f11_low(r, wq[low], dict(rtol=rtol, precision=precision, dps=dps,
-                                                   maxiter=maxiter))
+                                                   maxiter=maxiter), guess=x[low])
     too_big = conv & ~(res <= max(BACKWARD_TOL, rtol))
     conv = conv & ~too_big
     for i in np.flatnonzero(too_big):

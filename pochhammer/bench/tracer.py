@@ -3,14 +3,21 @@
 Workloads
 ---------
 W1  the study's rod, L(0,1) phase and group velocity at 50-150 kHz in 10 kHz steps;
-W2  nu = 0.3, every mode, 1000 frequencies with omega a / c_s from 0.01 to 20.
+W2  nu = 0.3, every L(0,n), 1000 frequencies with omega a / c_s from 0.01 to 20;
+W3  the same for every F(1,n) (the flexural family, F(1,1) from the origin);
+W4  nu = 0.3, every L(0,n), 1000 frequencies up to omega a / c_s = 200 (timed only: its
+    reference would take minutes).
 
 For each tolerance ``rtol`` and for the mpmath path at several ``dps`` the table gives
 the largest error against a reference (every root polished by Newton's method in
-mpmath at ``REFERENCE_DPS`` digits) and the median warm time of several runs. The plain
-SciPy approach (a phase-velocity grid per frequency, then ``brentq`` on every sign
-change) runs on W2 in the same process for the speed ratio. Cold times (first call in a
-new process, with and without the Numba cache) are measured in subprocesses.
+mpmath at ``REFERENCE_DPS`` digits) and the median warm time of several runs. Baselines
+run on W2 in the same process: the plain SciPy approach (a phase-velocity grid per
+frequency, then ``brentq`` on every sign change), the same scan fine enough in k to find
+every root, and a Chebyshev-collocation eigen solver (:mod:`pochhammer.bench.collocation`,
+GEWtool's method) at the resolution that reaches 1e-8. Each baseline's roots are matched
+to the reference, so a method that misses roots says so. Cold times (first call in a new
+process, with and without the Numba cache) and the time of ``import pochhammer`` are
+measured in subprocesses.
 """
 
 from __future__ import annotations
@@ -32,7 +39,8 @@ from .._tracer import _mp_polish, solve_roots
 from ..progress import Progress
 from ._common import check_output_paths, finish_loglog, loglog_axes, median_warm, write_outputs
 
-__all__ = ["run_tracer_benchmark", "plain_scipy_roots", "REFERENCE_DPS", "TOLERANCES"]
+__all__ = ["run_tracer_benchmark", "plain_scipy_roots", "fine_scan_roots", "collocation_roots",
+           "REFERENCE_DPS", "TOLERANCES"]
 
 #: Digits of the mpmath reference every error is measured against.
 REFERENCE_DPS = 40
@@ -42,9 +50,16 @@ TOLERANCES = (1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1e-14)
 MPMATH_DPS = (20, 30)
 #: Phase-velocity grid points per frequency of the plain SciPy approach.
 PLAIN_GRID = 400
+#: Grid points in k a per frequency of the complete scan (fine enough for every W2 root).
+FINE_GRID = 20_000
+#: Chebyshev points (on the folded diameter) tried for the collocation baseline; the
+#: smallest that meets COLLOCATION_TARGET on W2 is reported.
+COLLOCATION_POINTS = (24, 28, 32, 36, 40, 44, 48, 56)
+COLLOCATION_TARGET = 1e-8
 
 
 def _workloads(quick: bool):
+    """name -> (r, w, only L(0,1), order)."""
     rod = knak2022.ROD
     r1 = rod.speed_ratio_squared
     f1 = np.asarray(knak2022.FREQUENCIES)
@@ -52,37 +67,62 @@ def _workloads(quick: bool):
     nu = 0.3
     r2 = speed_ratio_squared(nu)
     w2 = np.linspace(0.01, 20.0, 100 if quick else 1000)
-    return {"W1": (r1, w1, True), "W2": (r2, w2, False)}
+    return {"W1": (r1, w1, True, 0), "W2": (r2, w2, False, 0), "W3": (r2, w2, False, 1)}
 
 
-def plain_scipy_roots(r: float, w: np.ndarray, *, grid: int = PLAIN_GRID):
-    """What a Python user writes first: per frequency, scan phase speed c = w/x on a grid
-    from 0.5 c_s to 4 c_p, then ``brentq`` on each sign change of the determinant.
-
-    Returns (query index, x) of the roots found. Roots closer than the grid, and roots
-    near cutoffs (phase speed beyond the grid), are missed.
-    """
-    c = np.linspace(0.5, 4.0 / math.sqrt(r), grid)  # in units of c_s
+def fine_scan_roots(r: float, w: np.ndarray, *, grid: int = FINE_GRID):
+    """The plain approach made complete: per frequency, a sign-change scan in k a from
+    1e-9 to 1.6 w + 1 on ``grid`` points, then ``brentq`` on each sign change."""
     qs, xs = [], []
     for q, wq in enumerate(w):
-        x = wq / c
+        x = np.linspace(1e-9, 1.6 * wq + 1.0, grid)
         d = scaled_value(x, np.full_like(x, wq), r)
-        idx = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
-        for i in idx:
-            root = brentq(lambda xx: float(scaled_value(xx, wq, r)), x[i + 1], x[i],
-                          xtol=1e-14, rtol=1e-13)
+        for i in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0):
             qs.append(q)
-            xs.append(root)
+            xs.append(brentq(lambda xx: float(scaled_value(xx, wq, r)), x[i], x[i + 1],
+                             xtol=1e-14, rtol=1e-13))
     return np.asarray(qs, dtype=int), np.asarray(xs)
 
 
-def _reference(r, w, only_l01, progress):
-    roots = solve_roots(r, w)
+def collocation_roots(r: float, w: np.ndarray, n: int):
+    """Every real k a > 0 at each w by the Chebyshev-collocation eigen solver (L(0,n))."""
+    from .collocation import wavenumbers
+
+    qs, xs = [], []
+    for q, wq in enumerate(w):
+        x = wavenumbers(0, r, float(wq), n, family="longitudinal", x_max=1.6 * wq + 1.0)
+        qs += [q] * x.size
+        xs += list(x)
+    return np.asarray(qs, dtype=int), np.asarray(xs)
+
+
+def _match(ref, qp, xp, nq):
+    """(roots of the reference found, largest relative error): a reference root is found
+    if a root of the same frequency is within 1e-6 of it; the error is the largest
+    distance to the nearest root over every reference root that has one within 1e-2 (so
+    a root found too inaccurately to count still shows in the error)."""
+    err, found = 0.0, 0
+    for q in range(nq):
+        xr = ref[2][ref[0] == q]
+        xq = np.sort(xp[qp == q])
+        for xi in xr:
+            if not xq.size:
+                continue
+            d = float(np.min(np.abs(xq - xi))) / max(xi, 1e-3)
+            found += d <= 1e-6
+            if d <= 1e-2 and xi > 0:
+                err = max(err, float(np.min(np.abs(xq - xi)) / xi))
+    return found, err
+
+
+def _reference(r, w, only_l01, progress, order=0):
+    roots = solve_roots(r, w, order=order)
     x = roots.x.copy()
     s = roots.slope.copy()
     for i in range(x.size):
         if x[i] > 0:
-            x[i], s[i], ok, _ = _mp_polish(roots.x[i], roots.w[i], r, REFERENCE_DPS)
+            dps = REFERENCE_DPS + (int(8 * math.log10(1.0 / x[i])) if order and x[i] < 1 else 0)
+            x[i], s[i], ok, _ = _mp_polish(roots.x[i], roots.w[i], r, dps, order=order)
             if not ok:
                 raise RuntimeError(f"reference polish failed at w={roots.w[i]}")
         progress.advance()
@@ -97,6 +137,14 @@ def _errors(x, s, w, ref):
     err_vp = float(np.max(np.abs(w[pos] / x[pos] - wr[pos] / xr[pos]) / (wr[pos] / xr[pos]))) if pos.any() else 0.0
     err_vg = float(np.max(np.abs(s - sr)))  # relative to c_s (c_g -> 0 at cutoffs)
     return err_k, err_vp, err_vg
+
+
+def _import_time() -> float:
+    """Median of 5 fresh-process timings of ``import pochhammer`` (s)."""
+    code = "import time;t=time.perf_counter();import pochhammer;print(time.perf_counter()-t)"
+    runs = [float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                                 check=True).stdout.strip()) for _ in range(5)]
+    return float(np.median(runs))
 
 
 def _cold_times(quick: bool) -> dict:
@@ -124,18 +172,18 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
     stream = stream if stream is not None else sys.stdout
     loads = _workloads(quick)
     refs = {}
-    total = sum(solve_roots(r, w).x.size for r, w, _ in loads.values())
+    total = sum(solve_roots(r, w, order=o).x.size for r, w, _, o in loads.values())
     with Progress(total, "mpmath reference", enabled=progress) as prog:
-        for name, (r, w, l01) in loads.items():
-            refs[name] = _reference(r, w, l01, prog)
+        for name, (r, w, l01, order) in loads.items():
+            refs[name] = _reference(r, w, l01, prog, order)
     rows = []
     dps_list = MPMATH_DPS[:1] if quick else MPMATH_DPS
-    n_rows = len(loads) * (len(TOLERANCES) + len(dps_list)) + 1
+    n_rows = len(loads) * (len(TOLERANCES) + len(dps_list)) + 4
     with Progress(n_rows, "benchmark", enabled=progress) as prog:
-        for name, (r, w, l01) in loads.items():
+        for name, (r, w, l01, order) in loads.items():
             ref = refs[name]
             for rtol in TOLERANCES:
-                t, roots = median_warm(lambda: solve_roots(r, w, rtol=rtol), repeats)
+                t, roots = median_warm(lambda: solve_roots(r, w, rtol=rtol, order=order), repeats)
                 sel = roots.mode == 1 if l01 else np.ones(roots.x.size, bool)
                 complete = bool(sel.sum() == ref[2].size and np.array_equal(roots.mode[sel], ref[1]))
                 rows.append(dict(workload=name, method="tracer", setting=f"rtol={rtol:g}",
@@ -144,37 +192,60 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
                                  warm_s=t, runs=repeats))
                 prog.advance()
             for dps in dps_list:
-                reps = 1 if name == "W2" else min(repeats, 3)
-                t, roots = median_warm(lambda: solve_roots(r, w, precision="mpmath", dps=dps), reps)
+                reps = 1 if name != "W1" else min(repeats, 3)
+                t, roots = median_warm(lambda: solve_roots(r, w, precision="mpmath", dps=dps,
+                                                           order=order), reps)
                 sel = roots.mode == 1 if l01 else np.ones(roots.x.size, bool)
                 rows.append(dict(workload=name, method="tracer+mpmath", setting=f"dps={dps}",
                                  roots=int(sel.sum()), complete=True,
                                  errors=_errors(roots.x[sel], roots.slope[sel], roots.w[sel], ref),
                                  warm_s=t, runs=reps))
                 prog.advance()
-        r, w, _ = loads["W2"]
-        t, (qp, xp) = median_warm(lambda: plain_scipy_roots(r, w), max(1, min(repeats, 3)))
+        r, w, _, _ = loads["W2"]
         ref = refs["W2"]
-        # match every reference root to the plain root of the same frequency nearest to it
-        err = 0.0
-        found = 0
-        for q in range(w.size):
-            xr = np.sort(ref[2][ref[0] == q])
-            xq = np.sort(xp[qp == q])
-            for xi in xr:
-                if xq.size and np.min(np.abs(xq - xi)) <= 1e-6 * max(xi, 1e-3):
-                    found += 1
-                    err = max(err, float(np.min(np.abs(xq - xi)) / max(xi, 1e-300)))
-        rows.append(dict(workload="W2", method="plain scipy", setting=f"grid={PLAIN_GRID}, brentq",
-                         roots=int(xp.size), complete=bool(found == ref[2].size),
-                         errors=(err, math.nan, math.nan), warm_s=t, runs=max(1, min(repeats, 3)),
-                         found_of_reference=f"{found}/{ref[2].size}"))
+        reps = max(1, min(repeats, 3))
+        baselines = [("plain scipy", f"grid={PLAIN_GRID}, brentq", lambda: plain_scipy_roots(r, w)),
+                     ("fine scan", f"grid={FINE_GRID} in k, brentq", lambda: fine_scan_roots(r, w))]
+        # the resolution is chosen on w >= 0.1: at the lowest frequencies the quadratic
+        # eigenproblem's small k a is ill-conditioned (~1e-6 at w = 0.01 for any n)
+        hi = ref[4] >= 0.1
+        ref_hi = tuple(a[hi] for a in ref)
+        for n in COLLOCATION_POINTS:
+            qp, xp = collocation_roots(r, w, n)
+            if _match(ref_hi, qp, xp, w.size)[1] <= COLLOCATION_TARGET:
+                break
+        baselines.append(("collocation", f"{n} Chebyshev points", lambda: collocation_roots(r, w, n)))
+        for method, setting, fn in baselines:
+            t, (qp, xp) = median_warm(fn, reps)
+            found, err = _match(ref, qp, xp, w.size)
+            rows.append(dict(workload="W2", method=method, setting=setting, roots=int(xp.size),
+                             complete=bool(found == ref[2].size), errors=(err, math.nan, math.nan),
+                             warm_s=t, runs=reps, found_of_reference=f"{found}/{ref[2].size}"))
+            prog.advance()
+        w4 = np.linspace(0.01, 20.0 if quick else 200.0, 1000)
+        t, roots = median_warm(lambda: solve_roots(r, w4), max(1, min(repeats, 3)))
+        rows.append(dict(workload="W4", method="tracer", setting="rtol=1e-12", roots=int(roots.x.size),
+                         complete=None, errors=(math.nan, math.nan, math.nan), warm_s=t,
+                         runs=max(1, min(repeats, 3))))
         prog.advance()
-    plain_t = rows[-1]["warm_s"]
-    w2_12 = next(rw for rw in rows if rw["workload"] == "W2" and rw["setting"] == "rtol=1e-12")
-    summary = dict(w2_rtol1e12_warm_s=w2_12["warm_s"], plain_scipy_warm_s=plain_t,
-                   speedup=plain_t / w2_12["warm_s"], w2_complete=w2_12["complete"])
+    def pick(wl, method, setting=None):
+        return next(rw for rw in rows if rw["workload"] == wl and rw["method"] == method
+                    and (setting is None or rw["setting"] == setting))
+
+    w2_12 = pick("W2", "tracer", "rtol=1e-12")
+    w3_12 = pick("W3", "tracer", "rtol=1e-12")
+    summary = dict(w2_rtol1e12_warm_s=w2_12["warm_s"], w2_complete=w2_12["complete"],
+                   w3_rtol1e12_warm_s=w3_12["warm_s"], w3_complete=w3_12["complete"],
+                   w3_over_w2=w3_12["warm_s"] / w2_12["warm_s"],
+                   w4_warm_s=pick("W4", "tracer")["warm_s"])
+    for key, method in (("plain_scipy", "plain scipy"), ("fine_scan", "fine scan"),
+                        ("collocation", "collocation")):
+        rw = pick("W2", method)
+        summary[f"{key}_warm_s"] = rw["warm_s"]
+        summary[f"{key}_complete"] = rw["complete"]
+        summary[f"speedup_vs_{key}"] = rw["warm_s"] / w2_12["warm_s"]
     cold = _cold_times(quick)
+    cold["import_pochhammer_s"] = _import_time()
     result = dict(rows=rows, summary=summary, cold=cold, reference_dps=REFERENCE_DPS,
                   machine=dict(python=platform.python_version(), cpu_count=os.cpu_count(),
                                platform=platform.platform()), quick=quick)
@@ -184,30 +255,42 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
 
 
 def _print_table(result, stream):
-    print(f"{'workload':8} {'method':14} {'setting':22} {'roots':>6} {'complete':>8} "
+    print(f"{'workload':8} {'method':14} {'setting':26} {'roots':>6} {'complete':>8} "
           f"{'err_k':>9} {'err_vp':>9} {'err_vg/cs':>9} {'warm_ms':>9}", file=stream)
     for rw in result["rows"]:
         ek, ep, eg = rw["errors"]
-        print(f"{rw['workload']:8} {rw['method']:14} {rw['setting']:22} {rw['roots']:6d} "
-              f"{str(rw['complete']):>8} {ek:9.1e} {ep:9.1e} {eg:9.1e} {1e3 * rw['warm_s']:9.2f}",
+        comp = "n/a" if rw["complete"] is None else str(rw["complete"])
+        if "found_of_reference" in rw and not rw["complete"]:
+            comp = rw["found_of_reference"]
+        print(f"{rw['workload']:8} {rw['method']:14} {rw['setting']:26} {rw['roots']:6d} "
+              f"{comp:>8} {ek:9.1e} {ep:9.1e} {eg:9.1e} {1e3 * rw['warm_s']:9.2f}",
               file=stream)
     s, c = result["summary"], result["cold"]
-    print(f"W2 at rtol=1e-12: {1e3 * s['w2_rtol1e12_warm_s']:.2f} ms warm (median), "
-          f"plain SciPy {1e3 * s['plain_scipy_warm_s']:.0f} ms: {s['speedup']:.0f}x faster; "
-          f"all roots found: {s['w2_complete']}", file=stream)
+    print(f"W2 (L(0,n)) at rtol=1e-12: {1e3 * s['w2_rtol1e12_warm_s']:.2f} ms warm (median), all roots "
+          f"found: {s['w2_complete']}; {s['speedup_vs_plain_scipy']:.0f}x the plain SciPy scan "
+          f"(complete: {s['plain_scipy_complete']}), {s['speedup_vs_fine_scan']:.0f}x the complete "
+          f"scan, {s['speedup_vs_collocation']:.0f}x collocation at 1e-8", file=stream)
+    print(f"W3 (F(1,n)): {1e3 * s['w3_rtol1e12_warm_s']:.2f} ms, {s['w3_over_w2']:.1f}x W2, all roots "
+          f"found: {s['w3_complete']}; W4 (L(0,n) to omega a/c_s = 200): "
+          f"{1e3 * s['w4_warm_s']:.1f} ms", file=stream)
     print(f"cold (new process, W2): {c['cold_compile_s']:.2f} s compiling, "
-          f"{c['cold_cached_s']:.2f} s from the Numba cache", file=stream)
+          f"{c['cold_cached_s']:.2f} s from the Numba cache; import pochhammer "
+          f"{c['import_pochhammer_s']:.3f} s", file=stream)
 
 
 def _plot(result, path):
     fig, ax = loglog_axes()
-    marks = {"tracer": "o-", "tracer+mpmath": "s", "plain scipy": "^"}
-    for wl in ("W1", "W2"):
+    marks = {"tracer": "o-", "tracer+mpmath": "s", "plain scipy": "^", "fine scan": "v",
+             "collocation": "D"}
+    for wl in ("W1", "W2", "W3"):
         for method, mk in marks.items():
-            pts = [(rw["warm_s"], max(rw["errors"][0], 1e-17)) for rw in result["rows"]
+            pts = [(rw["warm_s"], max(rw["errors"][0], 1e-17), rw["complete"]) for rw in result["rows"]
                    if rw["workload"] == wl and rw["method"] == method]
-            if pts:
-                t, e = zip(*pts)
-                ax.loglog(t, e, mk, label=f"{wl} {method}")
+            if not pts:
+                continue
+            t, e, comp = zip(*pts)
+            missed = not all(comp)
+            ax.loglog(t, e, mk, label=f"{wl} {method}" + (" (MISSED ROOTS)" if missed else ""),
+                      mfc="none" if missed else None)
     finish_loglog(fig, ax, xlabel="warm time per workload (s)", ylabel="max relative error of k",
-                  title="What accuracy costs: tracer vs mpmath vs plain SciPy", path=path)
+                  title="What accuracy costs (open markers: roots missed)", path=path)
