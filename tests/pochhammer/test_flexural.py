@@ -203,3 +203,18 @@ def test_group_velocity_is_the_oracle_implicit_derivative():
                 dx = mpmath.diff(lambda t: fo.det_mp(m, t, w, r), x)
                 dw = mpmath.diff(lambda t: fo.det_mp(m, x, t, r), w)
                 assert abs(roots.slope[i] - float(-dx / dw)) < 1e-9 * max(1.0, abs(roots.slope[i]))
+
+
+@pytest.mark.parametrize("dnu", [1e-9, 1e-6])
+def test_near_coincident_cutoffs_of_the_two_factors(dnu):
+    """At nu = 0.38259686930850 a plane-strain cutoff of F(1,n) meets the axial-shear one
+    at J1' = 0 (w = 8.5363); just off it both branches are traced, against the oracle."""
+    from scipy.optimize import brentq
+
+    from pochhammer._flexural import plane_strain_factor
+
+    j = special.jnp_zeros(1, 3)[2]
+    nu0 = brentq(lambda nu: float(plane_strain_factor(j, r_of(nu), 1)), 0.35, 0.4, xtol=1e-16)
+    w, _ = cutoffs_flexural(r_of(nu0 + dnu), 1, 9.0)
+    assert np.min(np.diff(w)) < 1e-4  # the pair is there, and close
+    _compare(1, nu0 + dnu, [j + 1e-3, j + 0.3, j + 2.0])
