@@ -296,23 +296,37 @@ def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_to
         xg = xn
     # fast path
     x = xg
+    xl = x  # where D, Dx, Dw were last evaluated
     conv = False
+    step = math.inf
+    D, Dx, Dw = 0.0, 0.0, 0.0
     for _ in range(maxit):
         D, Dx, Dw = det3(x, wt, r, form, tab)
         if Dx == 0.0 or not math.isfinite(D):
             break
         step = D / Dx
+        xl = x
         x -= step
         if abs(step) <= rtol * abs(x):
             conv = True
             break
     span = x1 - x0
     if conv and x0 - 1e-9 * span <= x <= x1 + 1e-9 * span:
-        wb, c2, sb, _ = _branch_w(x, x0, x1, w0, w1, s0, s1, r, form, tab, newton_tol, maxit)
-        if c2 and abs(wb - wt) <= 1e3 * newton_tol * max(1.0, wt):
-            D, Dx, Dw = det3(x, wt, r, form, tab)
-            if Dw != 0.0:
-                return x, -Dx / Dw, True, _backward_error(x, wt, D, Dx, Dw)
+        # Same branch? One Newton step in w from the branch's own (Hermite) value must land
+        # on wt: from a guess that close it lands on the branch's root. If it does not,
+        # the full iteration decides (a poor guess only costs time).
+        wg, _ = _hermite(x, x0, x1, w0, w1, s0, s1)
+        Dg, _, Dwg = det3(x, wg, r, form, tab)
+        same = Dwg != 0.0 and math.isfinite(Dg) and abs(wg - Dg / Dwg - wt) <= 1e3 * newton_tol * max(1.0, wt)
+        if not same:
+            wb, c2, sb, _ = _branch_w(x, x0, x1, w0, w1, s0, s1, r, form, tab, newton_tol, maxit)
+            same = c2 and abs(wb - wt) <= 1e3 * newton_tol * max(1.0, wt)
+        if same:
+            if abs(step) > 1e-14 * abs(x):  # slope and residual at the final x
+                xl = x
+                D, Dx, Dw = det3(x, wt, r, form, tab)
+            if Dw != 0.0:  # (else at xl, within 1e-14 of x: the same to round-off)
+                return x, -Dx / Dw, True, _backward_error(xl, wt, D, Dx, Dw)
     # robust path: safeguarded Newton on g(x) = w_branch(x) - wt
     a, b = x0, x1
     ga = w0 - wt
