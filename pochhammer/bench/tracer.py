@@ -115,6 +115,27 @@ def _match(ref, qp, xp, nq):
     return found, err
 
 
+def plain_scipy_roots(r: float, w: np.ndarray, *, grid: int = PLAIN_GRID):
+    """What a Python user writes first: per frequency, scan phase speed c = w/x on a grid
+    from 0.5 c_s to 4 c_p, then ``brentq`` on each sign change of the determinant.
+
+    Returns (query index, x) of the roots found. Roots closer than the grid, and roots
+    near cutoffs (phase speed beyond the grid), are missed.
+    """
+    c = np.linspace(0.5, 4.0 / math.sqrt(r), grid)  # in units of c_s
+    qs, xs = [], []
+    for q, wq in enumerate(w):
+        x = wq / c
+        d = scaled_value(x, np.full_like(x, wq), r)
+        idx = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
+        for i in idx:
+            root = brentq(lambda xx: float(scaled_value(xx, wq, r)), x[i + 1], x[i],
+                          xtol=1e-14, rtol=1e-13)
+            qs.append(q)
+            xs.append(root)
+    return np.asarray(qs, dtype=int), np.asarray(xs)
+
+
 def _reference(r, w, only_l01, progress, order=0):
     roots = solve_roots(r, w, order=order)
     x = roots.x.copy()
