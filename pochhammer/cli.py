@@ -59,7 +59,7 @@ def _writable_file(option: str, path) -> None:
 def _add_rod_options(p: argparse.ArgumentParser) -> None:
     from .knak2022 import ROD as PAPER_ROD
     g = p.add_argument_group("rod (SI units; defaults: the study's steel rod)")
-    g.add_argument("--radius", type=float, default=PAPER_ROD.radius, help="radius a, m (default %(default)s)")
+    g.add_argument("--radius", type=float, default=PAPER_ROD.radius, help="radius a, m; with --inner-radius the outer radius (default %(default)s)")
     g.add_argument("--density", type=float, default=PAPER_ROD.density, help="density, kg/m^3 (default %(default)s)")
     g.add_argument("--youngs-modulus", type=float, default=PAPER_ROD.youngs_modulus,
                    help="Young's modulus, Pa (default %(default)s)")
@@ -177,7 +177,7 @@ def _frequencies(args) -> np.ndarray:
 
 
 def _cmd_curves(args) -> int:
-    from . import RTOL, Pipe, dispersion
+    from . import RTOL, Pipe, dispersion, zgv_points
 
     rod = _rod(args)
     if args.inner_radius is not None:
@@ -205,6 +205,11 @@ def _cmd_curves(args) -> int:
         print(f"{br.label:8} {br.cutoff_hz / 1e3:11.3f} {br.wavenumber.size:6d} "
               f"{vp.min() if vp.size else float('nan'):12.2f} {br.group_velocity.min():12.2f} "
               f"{br.group_velocity.max():12.2f}")
+    if args.family != "torsional" and f.max() > 0:
+        z = zgv_points(rod, fmax=float(f.max()), family=args.family, order=order)
+        print("zero-group-velocity points: " + (", ".join(
+            f"{lab} at {fz / 1e3:.3f} kHz (k = {k:.4g} rad/m)"
+            for lab, fz, k in zip(z.label, z.frequency, z.wavenumber)) or "none below fmax"))
     if args.csv:
         print(f"wrote {curves.to_csv(args.csv)}")
     if args.json:

@@ -93,6 +93,7 @@ def test_cli_curves_families(tmp_path, capsys):
                  "--csv", str(tmp_path / "f.csv")]) == 0
     out = capsys.readouterr().out
     assert "F(2,1)" in out
+    assert "zero-group-velocity points: F(2,1) at 230.9" in out
     assert main(["curves", "--family", "flexural", "--points", "5"]) == 0  # order defaults to 1
     assert "F(1,1)" in capsys.readouterr().out
     assert main(["curves", "--family", "torsional", "--order", "1"]) == 2
@@ -115,3 +116,36 @@ def test_plot_axes_and_backward_branch_dashed():
     assert "wall thickness" in fig.axes[1].get_xlabel()
     with pytest.raises(ValueError, match="x_axis"):
         curves.plot(x_axis="wavenumber")
+
+
+@pytest.mark.parametrize("kw", [dict(order=True, family="flexural"), dict(order="1", family="flexural"),
+                                dict(order=None, family="flexural"), dict(family=None),
+                                dict(family=["flexural"])])
+def test_hostile_family_and_order_are_refused_by_name(kw):
+    with pytest.raises((TypeError, ValueError), match="order|family"):
+        ph.modes_at(ROD, 1e3, **kw)
+
+
+def test_hostile_geometry_and_shape_arguments():
+    with pytest.raises((TypeError, ValueError), match="inner_radius"):
+        ph.Pipe(inner_radius="0.01", outer_radius=0.02, density=1.0, youngs_modulus=1.0,
+                poisson_ratio=0.3)
+    with pytest.raises(TypeError, match="Rod or pochhammer.Pipe"):
+        ph.modes_at("rod", 1e3)
+    m = ph.modes_at(ROD, 2e5, family="flexural", order=1)
+    for bad in (True, 1.5, -1, "0"):
+        with pytest.raises((TypeError, ValueError, IndexError)):
+            m.mode_shape(bad)
+    with pytest.raises(ValueError, match="r"):
+        m.mode_shape(0, [float("nan")])
+
+
+def test_flexural_mpmath_polish_agrees_and_converges():
+    f = np.array([1e2, 5e4, 2.5e5])
+    d = ph.dispersion(ROD, f, family="flexural", order=2)
+    mp = ph.dispersion(ROD, f, family="flexural", order=2, precision="mpmath", dps=30)
+    for a, b in zip(d.branches, mp.branches):
+        assert a.label == b.label and b.converged.all()
+        assert np.allclose(a.wavenumber, b.wavenumber, rtol=1e-12)
+    m1 = ph.modes_at(ROD, 30.0, family="flexural", order=1, precision="mpmath", dps=40)
+    assert m1.converged.all() and m1.label == ("F(1,1)",)
