@@ -101,9 +101,10 @@ def _hermite(x, x0, x1, w0, w1, s0, s1):
 
 
 @numba.njit(cache=True)
-def trace(r, form, w_start, slope_start, curv_start, pre_x, pre_w, pre_s, w_drop, h_init, h_max,
-          h_min, pred_tol, gap_frac, newton_tol, maxit, cap, x_cap, tab):
-    """Trace all branches together (lock-step in x) from their cutoffs at x = 0.
+def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_s, w_drop, h_init,
+          h_max, h_min, pred_tol, gap_frac, newton_tol, maxit, cap, x_cap, tab):
+    """Trace all branches together (lock-step in x) from their values at ``x_start``
+    (0: their cutoffs).
 
     A step is accepted only when, for every active branch, Newton converged, the
     corrector moved less than ``pred_tol`` from the (quadratic) predictor and less than
@@ -128,13 +129,13 @@ def trace(r, form, w_start, slope_start, curv_start, pre_x, pre_w, pre_s, w_drop
     wpred = np.empty(nb)
     wnew = np.empty(nb)
     snew = np.empty(nb)
-    xs[0] = 0.0
+    xs[0] = x_start
     for b in range(nb):
         W[0, b] = w_start[b]
         S[0, b] = slope_start[b]
     nact = nb
     j = 0
-    x = 0.0
+    x = x_start
     h = h_init
     status = STATUS_OK
     while nact > 0:

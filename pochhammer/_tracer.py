@@ -231,6 +231,67 @@ def _f11_start(r: float):
             np.concatenate([[0.0], ss[:keep]]))
 
 
+#: Cutoffs closer than this (relative) come from the two k = 0 factors meeting: both
+#: branches would start at one point and Newton would send them to one root. They are
+#: started instead at x = X_SPLIT, where they have split (linearly: a conical point,
+#: w = w_c +- c x with c of order 1, e.g. 0.58 for L(0,2)/L(0,3) at nu = 0.2834), each
+#: found by a fine scan of the determinant in w there.
+COINCIDENT_TOL = 1e-9
+X_SPLIT = 1e-3
+#: Points of that scan over +-SPLIT_WINDOW x (1 + w_c) around the common cutoff (at most
+#: half-way to the next cutoff).
+SPLIT_POINTS = 20_001
+SPLIT_WINDOW = 1e-2
+
+
+def _split_start(r, form, w_start, slope_start, curv_start, pre, tab):
+    """(x_start, w, slope, curvature) for the kernel: x = 0 and the cutoffs as they are,
+    unless two cutoffs coincide (COINCIDENT_TOL); then every branch's value at X_SPLIT."""
+    gaps = np.diff(w_start)
+    if not np.any(gaps <= COINCIDENT_TOL * np.maximum(1.0, w_start[1:])):
+        return 0.0, w_start, slope_start, curv_start
+    x = X_SPLIT
+    w, s = np.empty_like(w_start), np.empty_like(w_start)
+    b = 0
+    while b < w_start.size:
+        e = b + 1
+        while e < w_start.size and w_start[e] - w_start[e - 1] <= COINCIDENT_TOL * max(1.0, w_start[e]):
+            e += 1
+        if e - b == 1:
+            if b == 0 and pre[0].size > 1:  # F(1,1): its mpmath nodes
+                px, pw, ps = pre
+                i = min(max(int(np.searchsorted(px, x)) - 1, 0), px.size - 2)
+                w[b], s[b] = K._hermite(x, px[i], px[i + 1], pw[i], pw[i + 1], ps[i], ps[i + 1])
+            else:
+                guess = w_start[b] + slope_start[b] * x + 0.5 * curv_start[b] * x * x
+                w[b], ok, s[b], _ = K.newton_w(x, guess, r, form, tab, NEWTON_TOL, MAX_ITER)
+                if not ok:
+                    raise TracerError(f"could not start branch {b + 1} at k a = {x:g}")
+        else:  # a cluster starting at one cutoff: its roots in w at x, by a scan
+            wc = w_start[b]
+            half = SPLIT_WINDOW * (1.0 + wc)
+            if b > 0:
+                half = min(half, 0.5 * (wc - w_start[b - 1]))
+            if e < w_start.size:
+                half = min(half, 0.5 * (w_start[e] - wc))
+            grid = wc + half * np.linspace(-1.0, 1.0, SPLIT_POINTS)
+            d = np.array([K.det3(x, v, r, form, tab)[0] for v in grid])
+            idx = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
+            if idx.size != e - b:
+                raise TracerError(f"{e - b} branches start at omega a/c_s = {wc:.12g} (coincident "
+                                  f"cutoffs of the two k = 0 factors); {idx.size} roots found near it "
+                                  f"at k a = {x:g}: cannot separate them")
+            for j, i in enumerate(idx):
+                guess = grid[i] - d[i] * (grid[i + 1] - grid[i]) / (d[i + 1] - d[i])
+                w[b + j], ok, s[b + j], _ = K.newton_w(x, guess, r, form, tab, NEWTON_TOL, MAX_ITER)
+                if not (ok and grid[i] <= w[b + j] <= grid[i + 1]):
+                    raise TracerError(f"could not start the coincident branches at omega a/c_s = {wc:.12g}")
+        b = e
+    if np.any(np.diff(w) <= 0):
+        raise TracerError("the branches started at k a = X_SPLIT are not ordered")
+    return x, w, s, np.zeros_like(w)
+
+
 def _trace(r: float, w_max: float, *, rtol: float, order: int = 0):
     nu = poisson_ratio_of(r)
     form = _form(r, order)
@@ -273,12 +334,13 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0):
         x_cap += 2.5 * math.sqrt(2.0 * w_inc / math.sqrt(2.0 * (1.0 + nu)))
     tab = bessel_table(1.5 * max(x_cap, w_inc) + 4.0, order)
     _, cap = _branch_estimate(r, w_max, order)
+    x0, w0, s0, c0 = _split_start(r, form, w_start, slope_start, curv_start, pre, tab)
     for _ in range(6):
         if 16.0 * cap * w_start.size > MEMORY_LIMIT:
             raise TracerError(f"tracing {w_start.size} branches to omega a/c_s = {w_max:.6g} "
                               f"would need more than MEMORY_LIMIT = {MEMORY_LIMIT / 2**30:.3g} GiB")
         status, count, xs, W, S, end = K.trace(
-            r, form, w_start, slope_start, curv_start, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
+            r, form, x0, w0, s0, c0, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
             GAP_FRACTION, NEWTON_TOL, MAX_ITER, cap, x_cap, tab)
         if status != K.STATUS_CAPACITY:
             break
@@ -292,6 +354,10 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0):
     for b in range(w_start.size):
         bx, bw, bs, ok = K.branch_nodes(xs, W[:, b], S[:, b], int(end[b]), r, form, tab, rtol,
                                         NEWTON_TOL, MAX_ITER)
+        if x0 > 0.0:  # traced from X_SPLIT: the cutoff itself is the first node
+            bx = np.concatenate([[0.0], bx])
+            bw = np.concatenate([[w_start[b]], bw])
+            bs = np.concatenate([[slope_start[b]], bs])
         if not ok:
             raise TracerError(f"could not locate a zero-group-velocity point of traced branch {b + 1}"
                               f" (starting at omega a/c_s = {w_start[b]:.6g}) within k a <= {bx[-1]:.6g}")

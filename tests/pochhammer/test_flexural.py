@@ -218,3 +218,49 @@ def test_near_coincident_cutoffs_of_the_two_factors(dnu):
     w, _ = cutoffs_flexural(r_of(nu0 + dnu), 1, 9.0)
     assert np.min(np.diff(w)) < 1e-4  # the pair is there, and close
     _compare(1, nu0 + dnu, [j + 1e-3, j + 0.3, j + 2.0])
+
+
+def _coincident_nu(f, lo, hi):
+    from scipy.optimize import brentq
+    return brentq(f, lo, hi, xtol=1e-16)
+
+
+@pytest.mark.parametrize("family", ["longitudinal", "flexural"])
+def test_exactly_coincident_cutoffs_are_traced(family):
+    """Where a cutoff of one k = 0 factor equals one of the other (to 1e-15), the two
+    branches meet at a conical point (w = w_c +- c x); both are traced from k a = X_SPLIT
+    and every root matches the oracle to its conditioning."""
+    import mp_oracle
+
+    from pochhammer._flexural import plane_strain_factor
+    from pochhammer._tracer import cutoffs_dimensionless
+
+    if family == "longitudinal":
+        j = special.jn_zeros(1, 1)[0]
+
+        def g(nu):
+            s = j * math.sqrt(r_of(nu))
+            return 2 * special.j1(s) / s - special.j0(s) / r_of(nu)
+
+        nu = _coincident_nu(g, 0.2, 0.35)
+        assert np.min(np.diff(cutoffs_dimensionless(r_of(nu), j + 1))) < 1e-12
+        order = 0
+    else:
+        j = special.jnp_zeros(1, 3)[2]
+        nu = _coincident_nu(lambda v: float(plane_strain_factor(j, r_of(v), 1)), 0.35, 0.4)
+        assert np.min(np.diff(cutoffs_flexural(r_of(nu), 1, j + 1)[0])) < 1e-12
+        order = 1
+    r = r_of(nu)
+    ws = [j - 0.05, j + 1e-4, j + 0.3, j + 2.0]
+    roots = solve_roots(r, ws, order=order)
+    assert roots.converged.all()
+    for q, w in enumerate(ws):
+        if order == 0:
+            xs, _ = mp_oracle.roots_at_w(r, w, windows=[(1e-8, 0.01)], window_points=2000)
+            ref = np.array([float(v) for v in xs])
+        else:
+            ref = np.array([float(v) for v in fo.roots_at_w(1, r, w, points=200_000)])
+        got = np.sort(roots.x[roots.query == q])
+        assert got.size == ref.size, (w, got, ref)
+        # conditioning near the conical point: |w / (x dw/dx)| ~ w / x
+        assert np.allclose(got, ref, rtol=1e-10 + 1e-15 * w / np.min(ref), atol=0), (w, got, ref)
