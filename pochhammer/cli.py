@@ -143,8 +143,18 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="spacings as multiples of R (default 0.95,1.03,1.05,1.15)")
     r.add_argument("--frequencies", type=_float_list, default=None, metavar="F1,F2,...",
                    help="burst centre frequencies, Hz (default 50e3..150e3 in 10e3 steps)")
-    r.add_argument("--stiffness", choices=("published", "calibrated", "both"), default="both",
-                   help="contact stiffness source (default %(default)s)")
+    r.add_argument("--stiffness", choices=("published", "calibrated", "both"), default=None,
+                   help="contact stiffness source (default: both for the paper's rod, calibrated "
+                        "for any other: the published contact parameters are the paper's rod's)")
+    _add_rod_options(r)
+    q = r.add_argument_group("simulation (SI; defaults: the paper's)")
+    q.add_argument("--length", type=float, default=knak2022.LENGTH,
+                   help="rod length, m (default %(default)s)")
+    q.add_argument("--dt", type=float, default=knak2022.DT, help="DEM time step, s (default %(default)s)")
+    q.add_argument("--duration", type=float, default=knak2022.DURATION,
+                   help="simulated time, s (default %(default)s)")
+    q.add_argument("--cycles", type=int, default=knak2022.CYCLES,
+                   help="cycles of each tone burst (default %(default)s)")
     r.add_argument("--no-search", action="store_true", help="skip the spacing search and sensitivity")
     r.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="run the models on a Dask cluster (needs pochhammer[distributed])")
@@ -270,14 +280,25 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_reproduce(args) -> int:
-    from .study import StudyConfig, check_out_dir, make_executor, run_study
+    from . import knak2022
+    from .study import THEORY_DT, StudyConfig, check_out_dir, make_executor, run_study
 
     kw = {}
     if args.spacings is not None:
         kw["spacings"] = tuple(args.spacings)
     if args.frequencies is not None:
         kw["frequencies"] = tuple(args.frequencies)
-    cfg = StudyConfig(stiffness=args.stiffness, search=not args.no_search, **kw)
+    rod = _rod(args)
+    stiffness = args.stiffness
+    if stiffness is None:
+        stiffness = "both" if rod == knak2022.ROD else "calibrated"
+        if stiffness == "calibrated":
+            print("another rod than the paper's: only the calibrated stiffness applies (the "
+                  "published contact parameters are the paper's steel rod's)")
+    if args.dt > 0:  # the theory grid: the whole multiple of dt nearest below the default
+        kw["theory_dt"] = args.dt * max(1, int(THEORY_DT / args.dt + 1e-9))
+    cfg = StudyConfig(rod=rod, length=args.length, dt=args.dt, duration=args.duration,
+                      cycles=args.cycles, stiffness=stiffness, search=not args.no_search, **kw)
     check_out_dir(args.out, overwrite=args.overwrite)  # before any work
     ex = make_executor(args.scheduler) if args.scheduler else None
     try:

@@ -56,7 +56,8 @@ class StudyConfig:
     frequencies : tuple of float
         Burst centre frequencies, Hz (> 0), no duplicates.
     stiffness : {"published", "calibrated", "both"}
-        "published" needs spacings the paper lists.
+        "published" (and "both") need the paper's rod and spacings the paper lists: for
+        any other rod only "calibrated" applies (a ValueError says so).
     dt, duration : float
         DEM time step and simulated time, s.
     cycles : int
@@ -110,6 +111,10 @@ class StudyConfig:
             if not 0 < s < 2:
                 raise ValueError(f"spacings contains {s!r}; each must satisfy 0 < d/R < 2")
         if self.stiffness in ("published", "both"):
+            if self.rod != knak2022.ROD:
+                raise ValueError(f"stiffness={self.stiffness!r} uses the paper's published contact "
+                                 f"parameters, which belong to its steel rod; for rod={self.rod!r} "
+                                 "only the calibrated stiffness applies: use stiffness='calibrated'")
             for s in spacings:
                 knak2022.published_contact_modulus(s)
         put("spacings", spacings)
