@@ -16,12 +16,14 @@ from ._calibration import (CALIBRATION_RTOL, Calibration, CalibrationError, Tens
                            long_wave_modulus, tensile_test)
 from ._effects import (Damping, Friction, Gravity, Held, OverlapRemoval, PrescribedVelocity,
                        ShearSpring, StrengthLimits)
-from ._linear import impulse_responses, linear_response, modal_response, modal_signals
+from ._linear import (impulse_responses, linear_response, modal_response, modal_signals,
+                      simulate_modal)
 from ._row import StudyRow, burst_forces, burst_response, row_geometry, study_row, tone_burst_force
 from ._scene import (ForceHistory, GeometricContact, InteractionRange, NearestNeighbours,
                      NormalSpring, Particles, Scene, Sensor)
 from ._simulation import DEMError, SimulationResult, simulate
-from ._stability import DEFAULT_DT_FRACTION, critical_timestep, omega_max, resolve_dt
+from ._stability import (DEFAULT_DT_FRACTION, accurate_dt, critical_timestep, omega_max,
+                         resolve_dt)
 
 __all__ = [
     "Particles", "NearestNeighbours", "InteractionRange", "GeometricContact", "NormalSpring",
@@ -29,8 +31,9 @@ __all__ = [
     "OverlapRemoval", "ShearSpring", "StrengthLimits", "Friction", "Damping", "Gravity",
     "Held", "PrescribedVelocity",
     "simulate", "SimulationResult", "DEMError", "critical_timestep", "omega_max", "resolve_dt",
+    "accurate_dt",
     "DEFAULT_DT_FRACTION",
-    "impulse_responses", "linear_response", "modal_response", "modal_signals",
+    "impulse_responses", "linear_response", "modal_response", "modal_signals", "simulate_modal",
     "StudyRow", "row_geometry", "study_row", "tone_burst_force", "burst_forces", "burst_response",
     "tensile_test", "TensileTest", "calibrate", "Calibration", "CalibrationError",
     "CALIBRATION_RTOL", "long_wave_modulus",

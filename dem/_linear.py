@@ -13,10 +13,11 @@ from pochhammer.checks import require_positive
 
 from ._modal_kernel import modal_propagate
 from ._scene import Scene
-from ._simulation import _run
+from ._simulation import DEMError, SimulationResult, _check_memory, _run, _steps
 from ._stability import stiffness_matrix
 
-__all__ = ["impulse_responses", "linear_response", "modal_signals", "modal_response"]
+__all__ = ["impulse_responses", "linear_response", "modal_signals", "modal_response",
+           "simulate_modal"]
 
 
 def impulse_responses(scene: Scene, particle: int, *, steps: int, dt: float,
@@ -99,6 +100,44 @@ def modal_signals(scene: Scene, particle: int, sensor_particle: int, forces, dt:
     v = np.empty(f.size)
     modal_propagate(w, modes[particle], modes[sensor_particle], f, dt, u, v)
     return u, v
+
+
+def simulate_modal(scene: Scene, *, duration: float, dt: float) -> SimulationResult:
+    """Run a linear axial scene with the exact modal propagator instead of Verlet.
+
+    The scene must be linear (:attr:`Scene.is_linear`), with one axial
+    :class:`ForceHistory` excitation and axial displacement or velocity sensors. Returns a
+    :class:`SimulationResult` like :func:`simulate` (``kernel`` "modal"), every step
+    recorded. No stability limit and no phase error: the only approximation is the force's
+    linear interpolation between the steps t_n = n dt.
+    """
+    import time
+
+    if not scene.is_linear:
+        raise ValueError("simulate_modal needs a linear scene (normal springs and OverlapRemoval only)")
+    if len(scene.excitations) != 1 or scene.excitations[0].direction != "axial":
+        raise ValueError(f"simulate_modal needs exactly one axial force excitation, the scene has "
+                         f"{len(scene.excitations)}")
+    for sensor in scene.sensors:
+        if sensor.quantity not in ("displacement", "velocity") or sensor.direction != "axial":
+            raise ValueError(f"simulate_modal records axial displacement or velocity, not {sensor!r}")
+    duration = require_positive("duration", duration)
+    dt = require_positive("dt", dt)
+    steps = _steps(duration, dt)
+    _check_memory(scene, duration, dt, steps, 1)
+    exc = scene.excitations[0]
+    force = exc.sampled(dt, steps)
+    start = time.perf_counter()
+    cols = []
+    for sensor in scene.sensors:
+        u, v = modal_signals(scene, exc.particle, sensor.particle, force, dt)
+        cols.append(u if sensor.quantity == "displacement" else v)
+    data = np.column_stack(cols) if cols else np.empty((steps + 1, 0))
+    if not np.all(np.isfinite(data)):
+        raise DEMError(f"the modal run reached a non-finite state (forces up to "
+                       f"{float(np.max(np.abs(force))):.3g} N overflow a double)")
+    return SimulationResult(np.arange(steps + 1) * dt, data, scene.sensors, dt, steps, "modal",
+                            time.perf_counter() - start)
 
 
 _MODAL_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()

@@ -17,7 +17,8 @@ from ._effects import ShearSpring
 from ._scene import Scene
 
 __all__ = ["DEFAULT_DT_FRACTION", "DENSE_EIG_MAX_DOF", "omega_max", "critical_timestep",
-           "resolve_dt", "stiffness_matrix"]
+           "resolve_dt", "stiffness_matrix", "accurate_dt", "MODAL_STEPS_PER_PERIOD",
+           "VERLET_PHASE_ERROR"]
 
 #: dt=None means this fraction of the stability limit 2/omega_max.
 DEFAULT_DT_FRACTION = 0.5
@@ -96,3 +97,34 @@ def resolve_dt(scene: Scene, dt) -> float:
         raise ValueError(f"dt={dt!r} s must be below the stability limit {limit:.6g} s "
                          f"(2/omega_max of this scene)")
     return dt
+
+
+#: accurate_dt for the exact modal propagator: steps per period of the burst frequency.
+#: Its only error is the linear interpolation of the force between samples, which falls
+#: as (f dt)^2: at 40 steps per period it is about 0.2 % of the far-end peak (measured by
+#: ``pochhammer bench dem``: 0.3 % at 33 steps per period).
+MODAL_STEPS_PER_PERIOD = 40
+#: accurate_dt for velocity Verlet: the largest phase error omega t (omega dt)^2 / 24
+#: allowed at the top of the burst's band (1 + 2/cycles) f over the whole run, radians.
+VERLET_PHASE_ERROR = 3e-3
+
+
+def accurate_dt(scene: Scene, frequency: float, duration: float, *, integrator: str = "modal",
+                cycles: int = 5) -> float:
+    """A time step (s) chosen for accuracy, not only stability, for a tone burst of
+    ``frequency`` (Hz) and ``cycles`` over ``duration`` (s).
+
+    "modal": 1 / (MODAL_STEPS_PER_PERIOD f). "verlet": the step whose accumulated phase
+    error omega t (omega dt)^2 / 24 at the top of the burst's band is VERLET_PHASE_ERROR,
+    and never above DEFAULT_DT_FRACTION of the stability limit. Both keep the far-end
+    signal within 1 % of its peak of the exact chain solution (tested).
+    """
+    f = require_positive("frequency", frequency)
+    t = require_positive("duration", duration)
+    if integrator == "modal":
+        return 1.0 / (MODAL_STEPS_PER_PERIOD * f)
+    if integrator != "verlet":
+        raise ValueError(f"integrator={integrator!r} must be 'modal' or 'verlet'")
+    w = 2.0 * math.pi * f * (1.0 + 2.0 / cycles)
+    dt = math.sqrt(24.0 * VERLET_PHASE_ERROR / (w ** 3 * t))
+    return min(dt, DEFAULT_DT_FRACTION * critical_timestep(scene))

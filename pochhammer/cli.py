@@ -122,7 +122,18 @@ def _build_parser() -> argparse.ArgumentParser:
     s.add_argument("--stiffness", choices=("published", "calibrated"), default="calibrated",
                    help="contact stiffness: the study's published E_c, or K_n calibrated by a "
                         "simulated tensile test to E (default %(default)s)")
-    s.add_argument("--dt", type=float, default=None, help="time step, s (default: half the stability limit)")
+    s.add_argument("--integrator", choices=("modal", "verlet"), default="modal",
+                   help="modal: the exact modal propagator of the linear chain (no stability "
+                        "limit, no phase error); verlet: velocity Verlet, the study's "
+                        "(default %(default)s)")
+    s.add_argument("--dt", type=float, default=None,
+                   help="time step, s (default: chosen for 1 %% accuracy against the exact chain "
+                        "solution: 1/(40 f) for modal; Verlet's phase-error step, at most half "
+                        "the stability limit, for verlet)")
+    s.add_argument("--contact-stiffness", type=float, default=None, metavar="K_N",
+                   help="contact stiffness K_n, N/m (overrides --stiffness)")
+    s.add_argument("--contact-modulus", type=float, default=None, metavar="E_C",
+                   help="contact modulus E_c = K_n / R, Pa (overrides --stiffness)")
     s.add_argument("--duration", type=float, default=knak2022.DURATION, help="simulated time, s (default %(default)s)")
     s.add_argument("--amplitude", type=float, default=1.0, help="burst force amplitude, N (default %(default)s)")
     s.add_argument("--csv", metavar="FILE", help="far-end time_s,displacement_m,velocity_m_s")
@@ -257,17 +268,36 @@ def _cmd_simulate(args) -> int:
     require_finite("--amplitude", args.amplitude)
     for option in ("csv", "plot"):
         _writable_file(f"--{option}", getattr(args, option))
-    if args.stiffness == "published":
-        knak2022.published_contact_modulus(args.spacing, name="--spacing")
-    kn, _ = model_stiffness(rod, args.spacing, args.stiffness, length=args.length, modulus=False)
+    if args.contact_stiffness is not None and args.contact_modulus is not None:
+        raise ValueError("give --contact-stiffness or --contact-modulus, not both")
+    if args.contact_stiffness is not None:
+        kn, source = require_positive("--contact-stiffness", args.contact_stiffness), "given"
+    elif args.contact_modulus is not None:
+        g = dem.row_geometry(rod, args.spacing, length=args.length)
+        kn, source = require_positive("--contact-modulus", args.contact_modulus) * g.radius, "given"
+    else:
+        if args.stiffness == "published":
+            knak2022.published_contact_modulus(args.spacing, name="--spacing")
+        kn, _ = model_stiffness(rod, args.spacing, args.stiffness, length=args.length, modulus=False)
+        source = args.stiffness
     scene = dem.study_row(rod, args.spacing, contact_stiffness=kn, length=args.length)
-    dt = dem.resolve_dt(scene, args.dt)
+    duration = require_positive("--duration", args.duration)
+    if args.dt is None:
+        dt = dem.accurate_dt(scene, args.frequency, duration, integrator=args.integrator)
+    elif args.integrator == "verlet":
+        dt = dem.resolve_dt(scene, args.dt)
+    else:
+        dt = require_positive("--dt", args.dt)
     scene = scene.with_(excitations=(dem.tone_burst_force(0, args.frequency, dt,
                                                           amplitude=args.amplitude),))
-    res = dem.simulate(scene, duration=args.duration, dt=dt)
+    if args.integrator == "verlet":
+        res = dem.simulate(scene, duration=duration, dt=dt)
+    else:
+        res = dem.simulate_modal(scene, duration=duration, dt=dt)
     print(scene.describe())
-    print(f"dt = {res.dt:.4g} s ({res.steps} steps, stability limit "
-          f"{dem.critical_timestep(scene):.4g} s), K_n = {kn:.6g} N/m, kernel time {res.elapsed_s * 1e3:.1f} ms")
+    print(f"{args.integrator}: dt = {res.dt:.4g} s ({res.steps} steps; Verlet's stability limit "
+          f"{dem.critical_timestep(scene):.4g} s), K_n = {kn:.6g} N/m ({source}), "
+          f"kernel time {res.elapsed_s * 1e3:.1f} ms")
     v = res.signal(1)
     print(f"far-end velocity: peak |v| = {np.abs(v).max():.4g} m/s at t = {res.times[np.argmax(np.abs(v))] * 1e3:.4f} ms")
     if args.csv:
@@ -275,7 +305,8 @@ def _cmd_simulate(args) -> int:
         print(f"wrote {args.csv}")
     if args.plot:
         _save_plot(args.plot, lambda fig: res.plot(fig.subplots(), index=1),
-                   f"far end, d = {args.spacing}R, f = {args.frequency / 1e3:g} kHz, {args.stiffness} K_n")
+                   f"far end, d = {args.spacing}R, f = {args.frequency / 1e3:g} kHz, {source} K_n, "
+                   f"{args.integrator}")
     return 0
 
 

@@ -193,3 +193,30 @@ def test_modal_signals_bad_input():
     shear = scene.with_(effects=(dem.OverlapRemoval(), dem.ShearSpring(0.2)))
     with pytest.raises(ValueError, match="linear scene"):
         dem.modal_signals(shear, 0, 9, np.zeros(5), 1e-6)
+
+
+def test_simulate_modal_matches_modal_signals_and_checks_its_scene():
+    import dem
+    import pochhammer as ph
+
+    scene = dem.study_row(ph.PAPER_ROD, 1.05, contact_stiffness=3e9, length=0.3)
+    n = scene.particles.count
+    sc = scene.with_(excitations=(dem.tone_burst_force(0, 1e5, 2e-7),))
+    res = dem.simulate_modal(sc, duration=2e-4, dt=2e-7)
+    f = sc.excitations[0].sampled(2e-7, res.steps)
+    u, v = dem.modal_signals(sc, 0, n - 1, f, 2e-7)
+    assert res.kernel == "modal" and np.array_equal(res.signal(0), u) and np.array_equal(res.signal(1), v)
+    with pytest.raises(ValueError, match="exactly one axial force"):
+        dem.simulate_modal(scene, duration=1e-4, dt=1e-7)
+    with pytest.raises(ValueError, match="GiB"):
+        dem.simulate_modal(sc, duration=1e3, dt=2e-7)
+
+
+def test_simulate_modal_refuses_to_return_non_finite_signals():
+    import dem
+    import pochhammer as ph
+
+    scene = dem.study_row(ph.PAPER_ROD, 1.05, contact_stiffness=3e9, length=0.3)
+    sc = scene.with_(excitations=(dem.tone_burst_force(0, 1e5, 2e-7, amplitude=1e308),))
+    with pytest.raises(dem.DEMError, match="non-finite"):
+        dem.simulate_modal(sc, duration=1e-4, dt=2e-7)
