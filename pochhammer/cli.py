@@ -21,6 +21,12 @@ import numpy as np
 __all__ = ["main"]
 
 
+#: simulate --integrator modal: the fewest force samples per burst period accepted (the
+#: propagator is exact for a force linear between samples; below this the burst itself is
+#: not represented).
+MIN_SAMPLES_PER_PERIOD = 8
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, status 2, no usage dump
         self.exit(2, f"{self.prog}: error: {message}\n")
@@ -288,6 +294,11 @@ def _cmd_simulate(args) -> int:
         dt = dem.resolve_dt(scene, args.dt)
     else:
         dt = require_positive("--dt", args.dt)
+        if dt > 1.0 / (MIN_SAMPLES_PER_PERIOD * args.frequency):
+            raise ValueError(f"--dt={dt!r} s samples the {args.frequency:g} Hz burst fewer than "
+                             f"{MIN_SAMPLES_PER_PERIOD} times a period (modal has no stability "
+                             f"limit, but the force must be resolved): use dt <= "
+                             f"{1.0 / (MIN_SAMPLES_PER_PERIOD * args.frequency):.4g} s")
     scene = scene.with_(excitations=(dem.tone_burst_force(0, args.frequency, dt,
                                                           amplitude=args.amplitude),))
     if args.integrator == "verlet":
