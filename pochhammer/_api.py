@@ -7,7 +7,7 @@ import math
 import numpy as np
 from scipy import special
 
-from ._results import Branch, DispersionCurves, ModeSet, ZGVPoints
+from ._results import Branch, DispersionCurves, ModeSet, ZGVPoints, spell_label
 from ._rod import Rod
 from ._flexural import cutoffs_flexural
 from ._torsional import torsional_zeros
@@ -60,8 +60,7 @@ def mode_label(family: str, order: int, n: int) -> str:
     >>> mode_label("flexural", 2, 1)
     'F(2,1)'
     """
-    order = _check_family(family, order)
-    return {"longitudinal": "L", "torsional": "T", "flexural": "F"}[family] + f"({order},{n})"
+    return spell_label(family, _check_family(family, order), n)
 
 
 def _roots(rod: Rod, frequencies, rtol, precision, dps, strict, progress=False,

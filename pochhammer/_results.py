@@ -27,6 +27,12 @@ def _json_number(v: float):
 _LETTER = {"longitudinal": "L", "torsional": "T", "flexural": "F"}
 
 
+def spell_label(family: str, order: int, n) -> str:
+    """``"L(0,n)"``, ``"T(0,n)"`` or ``"F(m,n)"`` (``n`` a number or the letter n); the
+    one place labels are spelled. :func:`pochhammer.mode_label` checks its arguments."""
+    return f"{_LETTER[family]}({order},{n})"
+
+
 @dataclass(frozen=True)
 class ModeSet:
     """Every propagating mode of one family at one frequency, ordered by wavenumber.
@@ -151,7 +157,7 @@ class Branch:
 
     @property
     def label(self) -> str:
-        return f"{_LETTER[self.family]}({self.order},{self.mode})"
+        return spell_label(self.family, self.order, self.mode)
 
 
 @dataclass(frozen=True)
@@ -184,15 +190,15 @@ class DispersionCurves:
     @property
     def family_label(self) -> str:
         """``"L(0,n)"``, ``"T(0,n)"`` or ``"F(m,n)"`` with m filled in."""
-        return f"{_LETTER[self.family]}({self.order},n)"
+        return spell_label(self.family, self.order, "n")
 
     def branch(self, mode: int) -> Branch:
         """The branch of number n = ``mode``; raises KeyError if it has no root here."""
         for b in self.branches:
             if b.mode == mode:
                 return b
-        label = f"{_LETTER[self.family]}({self.order},{mode})"
-        raise KeyError(f"mode={mode!r}: {label} has no root at these frequencies "
+        raise KeyError(f"mode={mode!r}: {spell_label(self.family, self.order, mode)} has no root "
+                       "at these frequencies "
                        f"(modes present: {[b.mode for b in self.branches]})")
 
     def rows(self):

@@ -19,6 +19,7 @@ from . import _kernels as K
 from ._bessel_table import bessel_table
 from ._determinant import combine
 from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
+from ._results import spell_label
 from .progress import Progress
 from ._rod import poisson_ratio_of
 from .checks import as_float_array, require_integer, require_positive
@@ -667,7 +668,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
                 prog.advance()
     if strict and not conv.all():
         i = int(np.flatnonzero(~conv)[0])
-        name = f"F({order},{mode[i] + 1})" if order else f"L(0,{mode[i] + 1})"
+        name = spell_label("flexural" if order else "longitudinal", order, mode[i] + 1)
         raise TracerError(f"root of {name} did not converge at omega a/c_s = "
                           f"{wq[i]:.12g}, k a = {x[i]:.12g}: {reason[i]} (pass strict=False to "
                           "keep it flagged)")
