@@ -63,15 +63,38 @@ def mode_label(family: str, order: int, n: int) -> str:
     return spell_label(family, _check_family(family, order), n)
 
 
+def _dimensionless(rod, name: str, f):
+    """omega a / c_s of the frequencies ``f`` (Hz, array or scalar), refusing an overflow."""
+    with np.errstate(over="ignore"):
+        w = 2.0 * math.pi * np.asarray(f, dtype=float) * rod.radius / rod.c_s
+    if not np.all(np.isfinite(w)):
+        bad = float(np.asarray(f, dtype=float)[~np.isfinite(w)].flat[0]) if w.ndim else float(f)
+        what = f"{name} contains {bad!r} Hz" if w.ndim else f"{name}={bad!r} Hz"
+        raise ValueError(f"{what}: with radius {rod.radius!r} m and c_s = {rod.c_s!r} m/s its "
+                         "omega a/c_s overflows a double")
+    return w
+
+
+def _branches(rod, roots: Roots, f_of_root, family: str, order: int) -> tuple:
+    """The roots grouped into Branch objects, each ordered by wavenumber (then frequency),
+    with its cutoff (Hz) from ``roots.cutoffs``."""
+    k, vp, vg = _si(rod, roots, family)
+    hz = rod.c_s / (2 * math.pi * rod.radius)
+    out = []
+    for n in np.unique(roots.mode):
+        sel = np.flatnonzero(roots.mode == n)
+        sel = sel[np.lexsort((f_of_root[sel], k[sel]))]
+        cut = roots.cutoffs[n - 1] * hz if n - 1 < roots.cutoffs.size else math.nan
+        out.append(Branch(int(n), float(cut), f_of_root[sel], k[sel], vp[sel], vg[sel],
+                          roots.converged[sel], roots.residual[sel], tuple(roots.reason[sel]),
+                          family, order))
+    return tuple(out)
+
+
 def _roots(rod: Rod, frequencies, rtol, precision, dps, strict, progress=False,
            maxiter=MAX_ITER, family="longitudinal", order=0) -> tuple[np.ndarray, Roots]:
     f = as_float_array("frequencies", frequencies, minimum=0.0)
-    with np.errstate(over="ignore"):
-        w = 2.0 * math.pi * f * rod.radius / rod.c_s
-    if not np.all(np.isfinite(w)):
-        bad = f[~np.isfinite(w)][0]
-        raise ValueError(f"frequencies contains {float(bad)!r} Hz: with radius {rod.radius!r} m and c_s = "
-                         f"{rod.c_s!r} m/s its omega a/c_s overflows a double")
+    w = _dimensionless(rod, "frequencies", f)
     return f, solve_roots(rod.speed_ratio_squared, w, rtol=rtol, precision=precision, dps=dps,
                           strict=strict, progress=progress, maxiter=maxiter, order=order,
                           torsional=family == "torsional", eta=_eta(rod))
@@ -179,17 +202,8 @@ def dispersion(rod: Rod, frequencies, *, family: str = "longitudinal", order: in
     rod = _check_rod(rod, family)
     f, roots = _roots(rod, frequencies, rtol, precision, dps, strict, progress, maxiter,
                       family, order)
-    k, vp, vg = _si(rod, roots, family)
-    fq = f[roots.query]
-    branches = []
-    for n in np.unique(roots.mode):
-        sel = np.flatnonzero(roots.mode == n)
-        sel = sel[np.lexsort((fq[sel], k[sel]))]
-        cut = roots.cutoffs[n - 1] * rod.c_s / (2 * math.pi * rod.radius) if n - 1 < roots.cutoffs.size else math.nan
-        branches.append(Branch(int(n), float(cut), fq[sel], k[sel], vp[sel], vg[sel],
-                               roots.converged[sel], roots.residual[sel],
-                               tuple(roots.reason[sel]), family, order))
-    return DispersionCurves(rod, f, tuple(branches), family, order)
+    return DispersionCurves(rod, f, _branches(rod, roots, f[roots.query], family, order),
+                            family, order)
 
 
 def _forward(rod, frequencies, mode, rtol, which, family, order):
@@ -272,14 +286,6 @@ def cutoff_frequencies(rod: Rod, count: int, *, family: str = "longitudinal", or
     return (f, tuple(str(v) for v in why[:count])) if with_factors else f
 
 
-def _w_of(rod: Rod, name: str, f: float) -> float:
-    with np.errstate(over="ignore"):
-        w = 2.0 * math.pi * f * rod.radius / rod.c_s
-    if not math.isfinite(w):
-        raise ValueError(f"{name}={f!r} Hz: its omega a/c_s overflows a double")
-    return w
-
-
 def frequencies_at(rod: Rod, wavenumbers, *, fmax: float, family: str = "longitudinal",
                    order: int = 0, rtol: float = RTOL) -> DispersionCurves:
     """Every branch's frequency at the given real wavenumbers (rad/m, >= 0), up to ``fmax``.
@@ -306,35 +312,23 @@ def frequencies_at(rod: Rod, wavenumbers, *, fmax: float, family: str = "longitu
     order = _check_family(family, order)
     rod = _check_rod(rod, family)
     kq = as_float_array("wavenumbers", wavenumbers, minimum=0.0)
-    fmax = require_finite("fmax", fmax)
-    if not fmax > 0:
-        raise ValueError(f"fmax={fmax!r} Hz must be > 0")
+    fmax = require_positive("fmax", fmax)
     with np.errstate(over="ignore"):
         x = kq * rod.radius
     if not np.all(np.isfinite(x)):
         raise ValueError(f"wavenumbers holds {float(kq[~np.isfinite(x)][0])!r} rad/m: k a overflows")
     rtol = require_positive("rtol", rtol)
-    q, mode, w, slope, conv, res = frequencies_dimensionless(
-        rod.speed_ratio_squared, x, _w_of(rod, "fmax", fmax), order=order,
+    q, mode, w, slope, conv, res, cutoffs = frequencies_dimensionless(
+        rod.speed_ratio_squared, x, float(_dimensionless(rod, "fmax", fmax)), order=order,
         torsional=family == "torsional", rtol=rtol, eta=_eta(rod))
     if not conv.all():
         i = int(np.flatnonzero(~conv)[0])
         raise TracerError(f"{mode_label(family, order, int(mode[i]))} at k = {kq[q[i]]!r} rad/m did "
                           f"not converge (backward error {res[i]:.3g})")
-    roots = Roots(q, mode, x[q], w, slope, conv, res, np.empty(0), np.full(q.size, "", dtype=object))
-    k, vp, vg = _si(rod, roots, family)
+    roots = Roots(q, mode, x[q], w, slope, conv, res, cutoffs, np.full(q.size, "", dtype=object))
     f = w * rod.c_s / (2 * math.pi * rod.radius)
-    branches = []
-    cuts = cutoff_frequencies(rod, int(mode.max(initial=1)), family=family, order=order)
-    has_origin = family != "flexural" or order == 1
-    for n in np.unique(mode):
-        sel = np.flatnonzero(mode == n)
-        sel = sel[np.argsort(k[sel], kind="stable")]
-        ci = n - 1 - int(has_origin)
-        cut = 0.0 if ci < 0 else float(cuts[ci])
-        branches.append(Branch(int(n), cut, f[sel], k[sel], vp[sel], vg[sel], conv[sel], res[sel],
-                               ("",) * sel.size, family, order))
-    return DispersionCurves(rod, np.unique(f), tuple(branches), family, order, kq)
+    return DispersionCurves(rod, np.unique(f), _branches(rod, roots, f, family, order), family,
+                            order, kq)
 
 
 def zgv_points(rod: Rod, *, fmax: float, family: str = "longitudinal", order: int = 0) -> ZGVPoints:
@@ -356,11 +350,9 @@ def zgv_points(rod: Rod, *, fmax: float, family: str = "longitudinal", order: in
 
     order = _check_family(family, order)
     rod = _check_rod(rod, family)
-    fmax = require_finite("fmax", fmax)
-    if not fmax > 0:
-        raise ValueError(f"fmax={fmax!r} Hz must be > 0")
+    fmax = require_positive("fmax", fmax)
     pts = [] if family == "torsional" else zgv_dimensionless(
-        rod.speed_ratio_squared, _w_of(rod, "fmax", fmax), order=order)
+        rod.speed_ratio_squared, float(_dimensionless(rod, "fmax", fmax)), order=order)
     mode = np.array([p[0] for p in pts], dtype=np.int64)
     k = np.array([p[1] for p in pts]) / rod.radius
     f = np.array([p[2] for p in pts]) * rod.c_s / (2 * math.pi * rod.radius)

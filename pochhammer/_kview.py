@@ -27,8 +27,7 @@ __all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
 ZGV_DPS = 30
 
 
-def _torsional(x: np.ndarray, w_max: float, eta: float):
-    cut = np.concatenate([[0.0], torsional_zeros(eta, w_max)])
+def _torsional(x: np.ndarray, cut: np.ndarray):
     w = np.sqrt(x[:, None] ** 2 + cut[None, :] ** 2)
     with np.errstate(invalid="ignore", divide="ignore"):
         s = np.where(w > 0, x[:, None] / np.where(w > 0, w, 1.0), 1.0)
@@ -39,16 +38,19 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
                               torsional: bool = False, rtol: float = RTOL, eta: float = 0.0):
     """Every branch's w (<= w_max) and dw/dx at each x (>= 0).
 
-    Returns (query, mode, w, slope, converged, residual), one entry per root, ordered by
-    query then w; ``mode`` is the rank of w at that x (n of L(0,n), T(0,n), F(m,n)).
+    Returns (query, mode, w, slope, converged, residual, cutoffs), one entry per root,
+    ordered by query then w; ``mode`` is the rank of w at that x (n of L(0,n), T(0,n),
+    F(m,n)); ``cutoffs`` the w at k = 0 of branch n at index n - 1, as ``Roots.cutoffs``.
     """
     if torsional:
-        W, S, C = _torsional(x, w_max, eta)
+        cutoffs = np.concatenate([[0.0], torsional_zeros(eta, w_max)])
+        W, S, C = _torsional(x, cutoffs)
         R = np.zeros_like(W)
     else:
         if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
             r = 0.5
         br, tab = _trace(r, w_max, rtol=rtol, order=order)
+        cutoffs = br.cutoffs
         form = _form(r, order)
         W, S, C = K.values_at_x(x, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form,
                                 tab, NEWTON_TOL, MAX_ITER)
@@ -85,7 +87,7 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
     # rank at fixed k: count of roots at the same query below this one
     first = np.searchsorted(q, q, side="left")
     mode = np.arange(q.size) - first + 1
-    return q, mode, w, s, c, res
+    return q, mode, w, s, c, res, cutoffs
 
 
 def _f11_near_origin(r, x, W, S, C):

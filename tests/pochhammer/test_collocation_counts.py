@@ -17,7 +17,7 @@ from pochhammer.bench.collocation import frequencies, wavenumbers
 def test_counts_at_fixed_k(nu, family, m):
     r = r_of(nu)
     x = np.array([0.05, 0.9, 2.7, 6.0])
-    q, _, w, _, _, _ = frequencies_dimensionless(r, x, 18.0, order=m, torsional=family == "torsional")
+    q, _, w, _, _, _, _ = frequencies_dimensionless(r, x, 18.0, order=m, torsional=family == "torsional")
     for i, xi in enumerate(x):
         ref = frequencies(m, r, xi, 18.0, 56, family=family)
         got = np.sort(w[q == i])
