@@ -19,7 +19,7 @@ from . import _kernels as K
 from ._rod import poisson_ratio_of
 from ._torsional import torsional_zeros
 from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NU_ZERO_TOL, RTOL, TracerError,
-                      _f11_start, _form, _mp_w, _trace, mp_determinant)
+                      _f11_start, _f11_start_value, _form, _mp_w, _trace, mp_determinant)
 
 __all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
 
@@ -61,10 +61,9 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
         if at0.any():  # the k = 0 values are the exact cutoffs (and the origin)
             start = (br.cutoffs[1:] if form == K.FORM_NU0 else br.cutoffs)[:W.shape[1]]
             W[at0, :start.size] = start
-            s0 = math.sqrt(2.0 * (1.0 + poisson_ratio_of(r))) if order == 0 else 0.0
             S[at0, :start.size] = 0.0
-            if order == 0 and form != K.FORM_NU0:
-                S[at0, 0] = s0  # L(0,1) leaves the origin at c_0
+            if order == 0 and form != K.FORM_NU0:  # L(0,1) leaves the origin at c_0
+                S[at0, 0] = math.sqrt(2.0 * (1.0 + poisson_ratio_of(r)))
             C[at0, :start.size] = True
         if form == K.FORM_NU0:  # the exact plane-wave line w = sqrt(2) x
             W = np.concatenate([math.sqrt(2.0) * x[:, None], W], axis=1)
@@ -93,11 +92,9 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
 def _f11_near_origin(r, x, W, S, C):
     """F(1,1) below the x where the double determinant is trusted: Newton in w in mpmath
     (to 1e-25, where the double residual would be noise). Returns the mask of x so solved."""
-    px, pw, ps = _f11_start(r)
-    low = (x > 0.0) & (x < px[-1])
+    low = (x > 0.0) & (x < _f11_start(r)[0][-1])
     for q in np.flatnonzero(low):
-        i = min(max(int(np.searchsorted(px, x[q])) - 1, 0), px.size - 2)
-        guess, _ = K._hermite(x[q], px[i], px[i + 1], pw[i], pw[i + 1], ps[i], ps[i + 1])
+        guess, _ = _f11_start_value(r, float(x[q]))
         W[q, 0], S[q, 0], C[q, 0] = _mp_w(float(x[q]), max(guess, 1e-300), r, 60, 1)
     return low
 
@@ -106,9 +103,7 @@ def _residuals(r, form, tab, x, W):
     """Backward error |D| / (|x D_x| + |w D_w|) of every finite entry (0 at x = 0)."""
     R = np.zeros_like(W)
     for q, b in zip(*np.nonzero(np.isfinite(W) & (x[:, None] > 0))):
-        D, Dx, Dw = K.det3(x[q], W[q, b], r, form, tab)
-        den = abs(x[q] * Dx) + abs(W[q, b] * Dw)
-        R[q, b] = abs(D) / den if den else (0.0 if D == 0 else math.inf)
+        R[q, b] = K._backward_error(x[q], W[q, b], *K.det3(x[q], W[q, b], r, form, tab))
     if form == K.FORM_NU0:
         R[:, 0] = 0.0  # the closed-form line
     return R

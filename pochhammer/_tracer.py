@@ -182,10 +182,7 @@ def _f11_noise(r: float, x: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 def _mp_w(x: float, w0: float, r: float, dps: int, order: int, maxiter: int = MAX_ITER):
     """Newton in w at fixed x at ``dps`` digits, to 1e-25 relative: (w, dw/dx, converged)."""
-    ctx = getattr(_MP_LOCAL, "ctx", None)
-    if ctx is None:
-        ctx = _MP_LOCAL.ctx = mpmath.MPContext()
-    ctx.dps = dps
+    ctx = _mp_context(dps)
     xm, wm, rm = ctx.mpf(x), ctx.mpf(w0), ctx.mpf(r)
     tol = ctx.mpf(10) ** -25
     for _ in range(maxiter):
@@ -260,9 +257,7 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab):
             e += 1
         if e - b == 1:
             if b == 0 and pre[0].size > 1:  # F(1,1): its mpmath nodes
-                px, pw, ps = pre
-                i = min(max(int(np.searchsorted(px, x)) - 1, 0), px.size - 2)
-                w[b], s[b] = K._hermite(x, px[i], px[i + 1], pw[i], pw[i + 1], ps[i], ps[i + 1])
+                w[b], s[b] = _f11_start_value(r, x)
             else:
                 guess = w_start[b] + slope_start[b] * x + 0.5 * curv_start[b] * x * x
                 w[b], ok, s[b], _ = K.newton_w(x, guess, r, form, tab, NEWTON_TOL, MAX_ITER)
@@ -291,6 +286,14 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab):
     if np.any(np.diff(w) <= 0):
         raise TracerError("the branches started at k a = X_SPLIT are not ordered")
     return x, w, s, np.zeros_like(w)
+
+
+def _f11_start_value(r: float, x: float) -> tuple:
+    """(w, dw/dx) of F(1,1) at x <= x_d, the cubic Hermite interpolant of its mpmath nodes
+    (the values the kernel's branch 0 takes there)."""
+    px, pw, ps = _f11_start(r)
+    i = min(max(int(np.searchsorted(px, x)) - 1, 0), px.size - 2)
+    return K._hermite(x, px[i], px[i + 1], pw[i], pw[i + 1], ps[i], ps[i + 1])
 
 
 def _trace(r: float, w_max: float, *, rtol: float, order: int = 0):
@@ -417,20 +420,25 @@ def mp_determinant(x, w, r, ctx=None, order: int = 0):
 _MP_LOCAL = threading.local()
 
 
+def _mp_context(dps: int):
+    """This thread's private mpmath context, at ``dps`` digits (made once per thread:
+    making one costs more than a polish), so the precision of mpmath's global context,
+    which other threads may be using, is never changed."""
+    ctx = getattr(_MP_LOCAL, "ctx", None)
+    if ctx is None:
+        ctx = _MP_LOCAL.ctx = mpmath.MPContext()
+    ctx.dps = dps
+    return ctx
+
+
 def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
                tol: float | None = None, order: int = 0, max_shift: float = MPMATH_MAX_SHIFT):
     """Newton in x at fixed w at ``dps`` digits, until a step is below ``tol`` relative
     (default 10^(3 - dps)). Returns (x, dw/dx, converged, residual); a root that moved
     by more than ``max_shift`` (relative) from x, or to x <= 0, has not converged.
-
-    It works in a private mpmath context of this thread's own (made once per thread:
-    making one costs more than a polish), so the precision of mpmath's global context,
-    which other threads may be using, is never changed.
+    It works in this thread's private context (:func:`_mp_context`).
     """
-    ctx = getattr(_MP_LOCAL, "ctx", None)
-    if ctx is None:
-        ctx = _MP_LOCAL.ctx = mpmath.MPContext()
-    ctx.dps = dps
+    ctx = _mp_context(dps)
     xm, wm, rm = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
     tol = ctx.mpf(10) ** (-dps + 3) if tol is None else ctx.mpf(tol)
     ok = False
@@ -542,7 +550,7 @@ def hutchinson_a2(nu: float) -> float:
 def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None = None):
     """F(1,1) at the frequencies ``wt`` below the x where the double-precision
     determinant is trusted (:func:`_f11_start`): towards the origin it loses about
-    2-3 log10(1/x) digits more than elsewhere, since its P and SV fields become dependent
+    3-4 log10(1/x) digits more than elsewhere, since its P and SV fields become dependent
     as omega -> 0 and w ~ x^2 is far smaller than x there. Where x <= X_SERIES_FLEXURAL
     the Euler-Bernoulli series with Hutchinson's second order; elsewhere Newton in mpmath
     from ``guess`` (the double-precision root, if given and positive: near x_d it is
