@@ -154,7 +154,7 @@ _ROW = ("rr", "rt", "rz")
 SHAPE_DPS = 30
 
 
-def _exact(family, m, x, w, ratio, r):
+def _exact(m, x, w, ratio, r):
     """(x, w, ratio, lam, r) in mpmath for the exact path: x re-polished at the current
     digits (near the origin the shape is sensitive to how exactly (x, w) is a root: its
     null vector is ill-conditioned there). Call inside ``mpmath.workdps(dps)``."""
@@ -172,8 +172,16 @@ def _exact(family, m, x, w, ratio, r):
     return xm, wm, rm, 1 / rm - 2, np.array([mpmath.mpf(float(v)) for v in r], dtype=object)
 
 
-def _dps(x):
-    return SHAPE_DPS + int(8 * max(0.0, math.log10(1.0 / x)))
+def _at_root(inner, family, m, x, w, ratio, r, *extra):
+    """``inner(family, m, x, w, ratio, lam, r, *extra)`` in double precision, or, for
+    F(1,1) near the origin (:func:`_needs_mp`), in mpmath at SHAPE_DPS + 8 log10(1/x)
+    digits on the re-polished root (``inner`` then returns mpmath numbers)."""
+    if not _needs_mp(family, m, x, ratio):
+        return inner(family, m, x, w, ratio, 1.0 / ratio - 2.0, r, *extra)
+    import mpmath
+
+    with mpmath.workdps(SHAPE_DPS + int(8 * max(0.0, math.log10(1.0 / x)))):
+        return inner(family, m, *_exact(m, x, w, ratio, r), *extra)
 
 
 def _combine(family, m, x, w, lam, r, ratio):
@@ -183,12 +191,12 @@ def _combine(family, m, x, w, lam, r, ratio):
     A = ratio * w * w - x * x
     B = w * w - x * x
     mp = isinstance(r, np.ndarray) and r.dtype == object
-    scale = {k: 0.0 if mp or (A if k == "P" else B) >= 0 else math.sqrt(-(A if k == "P" else B))
-             for k in kinds}
+    c = {k: A if k == "P" else B for k in kinds}  # each field's Bessel argument
+    scale = {k: 0.0 if mp or c[k] >= 0 else math.sqrt(-c[k]) for k in kinds}
     one = r[:1] * 0 + 1
     M = [[None] * len(kinds) for _ in rows]
     for j, k in enumerate(kinds):
-        s = _stresses(_field(k, m, x, A if k == "P" else B, one, scale[k]), m, x, lam)
+        s = _stresses(_field(k, m, x, c[k], one, scale[k]), m, x, lam)
         for i, row in enumerate(rows):
             M[i][j] = s[_ROW[row]][0]
     if mp:
@@ -207,7 +215,7 @@ def _combine(family, m, x, w, lam, r, ratio):
         norm[norm == 0] = 1.0
         _, _, vt = np.linalg.svd(M / norm)
         coef = vt[-1] / norm
-    fields = [_field(k, m, x, A if k == "P" else B, r, scale[k]) for k in kinds]
+    fields = [_field(k, m, x, c[k], r, scale[k]) for k in kinds]
     return [sum(c * f[i] for c, f in zip(coef, fields)) for i in range(9)]
 
 
@@ -224,20 +232,9 @@ def mode_shape_dimensionless(family, m, x, w, ratio, r):
     """(U, V, W) and the six stresses (shear modulus 1) at radii r (in rod radii),
     normalised so that the largest of |U|, |V|, |W| over r is 1 and positive, and the
     surface traction relative to the largest stress."""
-    r = np.asarray(r, dtype=float)
-    if _needs_mp(family, m, x, ratio):
-        import mpmath
-
-        with mpmath.workdps(_dps(x)):
-            xm, wm, rm, lm, ro = _exact(family, m, x, w, ratio, np.concatenate([r, [1.0]]))
-            out = _shape(family, m, xm, wm, rm, lm, ro)
-            return _floats(out)
-    return _shape(family, m, x, w, ratio, 1.0 / ratio - 2.0, np.concatenate([r, [1.0]]))
-
-
-def _floats(out):
-    (U, V, W), st, trac = out
-    f = lambda a: np.array([float(v) for v in a])  # noqa: E731
+    r = np.concatenate([np.asarray(r, dtype=float), [1.0]])
+    (U, V, W), st, trac = _at_root(_shape, family, m, x, w, ratio, r)
+    f = lambda a: np.array([float(v) for v in a])  # noqa: E731  (mpmath numbers or floats)
     return [f(U), f(V), f(W)], {k: f(v) for k, v in st.items()}, float(trac)
 
 
@@ -265,14 +262,8 @@ def energy_velocity_dimensionless(family, m, x, w, ratio, *, points: int | None 
     t, wt = np.polynomial.legendre.leggauss(n)
     r = 0.5 * (t + 1.0)
     wt = 0.5 * wt * r  # the area element r dr
-    if _needs_mp(family, m, x, ratio):
-        import mpmath
-
-        with mpmath.workdps(_dps(x)):
-            xm, wm, rm, lm, ro = _exact(family, m, x, w, ratio, r)
-            ce, tv = _energies(family, m, xm, wm, rm, lm, ro, wt)
-            return float(ce), float(tv)
-    return _energies(family, m, x, w, ratio, 1.0 / ratio - 2.0, r, wt)
+    ce, tv = _at_root(_energies, family, m, x, w, ratio, r, wt)
+    return float(ce), float(tv)
 
 
 def _energies(family, m, x, w, ratio, lam, r, wt):
