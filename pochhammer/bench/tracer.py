@@ -70,18 +70,24 @@ def _workloads(quick: bool):
     return {"W1": (r1, w1, True, 0), "W2": (r2, w2, False, 0), "W3": (r2, w2, False, 1)}
 
 
-def fine_scan_roots(r: float, w: np.ndarray, *, grid: int = FINE_GRID):
-    """The plain approach made complete: per frequency, a sign-change scan in k a from
-    1e-9 to 1.6 w + 1 on ``grid`` points, then ``brentq`` on each sign change."""
+def _scan_roots(r: float, w: np.ndarray, grid_of):
+    """Per frequency, the determinant's sign changes on the ascending grid ``grid_of(w)``
+    in k a, each refined by ``brentq``: (query index, x) of the roots found."""
     qs, xs = [], []
     for q, wq in enumerate(w):
-        x = np.linspace(1e-9, 1.6 * wq + 1.0, grid)
+        x = grid_of(wq)
         d = scaled_value(x, np.full_like(x, wq), r)
         for i in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0):
             qs.append(q)
             xs.append(brentq(lambda xx: float(scaled_value(xx, wq, r)), x[i], x[i + 1],
                              xtol=1e-14, rtol=1e-13))
     return np.asarray(qs, dtype=int), np.asarray(xs)
+
+
+def fine_scan_roots(r: float, w: np.ndarray, *, grid: int = FINE_GRID):
+    """The plain approach made complete: per frequency, a sign-change scan in k a from
+    1e-9 to 1.6 w + 1 on ``grid`` points, then ``brentq`` on each sign change."""
+    return _scan_roots(r, w, lambda wq: np.linspace(1e-9, 1.6 * wq + 1.0, grid))
 
 
 def collocation_roots(r: float, w: np.ndarray, n: int):
@@ -122,18 +128,8 @@ def plain_scipy_roots(r: float, w: np.ndarray, *, grid: int = PLAIN_GRID):
     Returns (query index, x) of the roots found. Roots closer than the grid, and roots
     near cutoffs (phase speed beyond the grid), are missed.
     """
-    c = np.linspace(0.5, 4.0 / math.sqrt(r), grid)  # in units of c_s
-    qs, xs = [], []
-    for q, wq in enumerate(w):
-        x = wq / c
-        d = scaled_value(x, np.full_like(x, wq), r)
-        idx = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
-        for i in idx:
-            root = brentq(lambda xx: float(scaled_value(xx, wq, r)), x[i + 1], x[i],
-                          xtol=1e-14, rtol=1e-13)
-            qs.append(q)
-            xs.append(root)
-    return np.asarray(qs, dtype=int), np.asarray(xs)
+    c = np.linspace(4.0 / math.sqrt(r), 0.5, grid)  # phase speed, in units of c_s, falling
+    return _scan_roots(r, w, lambda wq: wq / c)
 
 
 def _reference(r, w, only_l01, progress, order=0):
