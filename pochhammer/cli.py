@@ -206,10 +206,12 @@ def _frequencies(args) -> np.ndarray:
 def _cmd_curves(args) -> int:
     from . import RTOL, Pipe, dispersion, zgv_points
 
-    rod = _rod(args)
-    if args.inner_radius is not None:
-        rod = Pipe(inner_radius=args.inner_radius, outer_radius=args.radius, density=args.density,
-                   youngs_modulus=args.youngs_modulus, poisson_ratio=args.poisson_ratio)
+    if args.inner_radius is None:
+        rod, kind = _rod(args), "rod"
+    else:
+        rod, kind = Pipe(inner_radius=args.inner_radius, outer_radius=args.radius,
+                         density=args.density, youngs_modulus=args.youngs_modulus,
+                         poisson_ratio=args.poisson_ratio), "pipe"
     f = _frequencies(args)
     if args.dps < 16:
         raise ValueError(f"--dps={args.dps} must be >= 16 (decimal digits for mpmath)")
@@ -219,9 +221,9 @@ def _cmd_curves(args) -> int:
     curves = dispersion(rod, f, family=args.family, order=order,
                         rtol=RTOL if args.rtol is None else args.rtol,
                         precision=args.precision, dps=args.dps, progress=None)
-    shape = (f"pipe: a = {rod.inner_radius:g} m, b = {rod.outer_radius:g} m"
-             if args.inner_radius is not None else f"rod: a = {rod.radius:g} m")
-    print(f"{shape}, rho = {rod.density:g} kg/m^3, E = {rod.youngs_modulus:g} Pa, "
+    shape = (f"a = {rod.inner_radius:g} m, b = {rod.outer_radius:g} m" if kind == "pipe"
+             else f"a = {rod.radius:g} m")
+    print(f"{kind}: {shape}, rho = {rod.density:g} kg/m^3, E = {rod.youngs_modulus:g} Pa, "
           f"nu = {rod.poisson_ratio:g}")
     print(f"speeds (m/s): c_p = {rod.c_p:.2f}, c_s = {rod.c_s:.2f}, c_0 = {rod.c_bar:.2f}, "
           f"c_R = {rod.c_rayleigh:.2f}")
@@ -243,7 +245,7 @@ def _cmd_curves(args) -> int:
         print(f"wrote {curves.to_json(args.json)}")
     if args.plot:
         _save_plot(args.plot, lambda fig: curves.plot(ax=fig.subplots(2, 1, sharex=True)),
-                   f"{curves.family_label} of a {shape.split(':')[0]}, b = {rod.radius * 1e3:g} mm, "
+                   f"{curves.family_label} of a {kind}, b = {rod.radius * 1e3:g} mm, "
                    f"nu = {rod.poisson_ratio:g}",
                    size=(7, 6.4))
     return 0
