@@ -285,7 +285,7 @@ def _cmd_simulate(args) -> int:
         kn, source = require_positive("--contact-modulus", args.contact_modulus) * g.radius, "given"
     else:
         if args.stiffness == "published":
-            knak2022.published_contact_modulus(args.spacing, name="--spacing")
+            knak2022.published_contact_modulus(args.spacing, rod=rod, name="--spacing")
         kn, _ = model_stiffness(rod, args.spacing, args.stiffness, length=args.length, modulus=False)
         source = args.stiffness
     scene = dem.study_row(rod, args.spacing, contact_stiffness=kn, length=args.length)

@@ -56,12 +56,19 @@ FREQUENCIES = tuple(float(f) for f in range(50_000, 150_001, 10_000))
 CYCLES = 5
 
 
-def published_contact_modulus(spacing_over_radius: float, *, name: str = "spacing_over_radius") -> float:
-    """The paper's contact modulus E_c (Pa) for a listed spacing; refuses any other.
+def published_contact_modulus(spacing_over_radius: float, *, rod=None,
+                              name: str = "spacing_over_radius") -> float:
+    """The paper's contact modulus E_c (Pa) for a listed spacing of its rod; refuses any
+    other spacing, and any other ``rod`` (default: the paper's).
 
-    This is the one place where "published stiffness needs a listed spacing" is checked;
-    ``name`` is the parameter the caller's user typed (the CLI passes ``--spacing``).
+    This is the one place where "published stiffness needs the paper's rod and a listed
+    spacing" is checked; ``name`` is the parameter the caller's user typed (the CLI passes
+    ``--spacing``).
     """
+    if rod is not None and rod != ROD:
+        raise ValueError(f"the published contact parameters belong to the paper's steel rod; for "
+                         f"rod={rod!r} only the calibrated stiffness applies (stiffness="
+                         "'calibrated', on the command line --stiffness calibrated)")
     try:
         return PUBLISHED_CONTACT_MODULUS[spacing_over_radius]
     except (KeyError, TypeError):

@@ -111,12 +111,8 @@ class StudyConfig:
             if not 0 < s < 2:
                 raise ValueError(f"spacings contains {s!r}; each must satisfy 0 < d/R < 2")
         if self.stiffness in ("published", "both"):
-            if self.rod != knak2022.ROD:
-                raise ValueError(f"stiffness={self.stiffness!r} uses the paper's published contact "
-                                 f"parameters, which belong to its steel rod; for rod={self.rod!r} "
-                                 "only the calibrated stiffness applies: use stiffness='calibrated'")
             for s in spacings:
-                knak2022.published_contact_modulus(s)
+                knak2022.published_contact_modulus(s, rod=self.rod)
         put("spacings", spacings)
         freqs = _floats("frequencies", self.frequencies)
         for f in freqs:

@@ -28,8 +28,8 @@ def model_stiffness(rod: Rod, spacing_over_radius: float, source: str, *, length
     """K_n (N/m) of the row from a stiffness source, and its simulated E_DEM (Pa).
 
     ``source`` "published": K_n = E_c R with the paper's E_c
-    (:func:`pochhammer.knak2022.published_contact_modulus`, which refuses unlisted
-    spacings); "calibrated": K_n from :func:`dem.calibrate`. E_DEM comes from a tensile
+    (:func:`pochhammer.knak2022.published_contact_modulus`, which refuses another rod and
+    unlisted spacings); "calibrated": K_n from :func:`dem.calibrate`. E_DEM comes from a tensile
     test (for "calibrated", the calibration's own); with ``modulus=False`` a published
     row's test is skipped and None is returned in its place.
     """
@@ -38,7 +38,7 @@ def model_stiffness(rod: Rod, spacing_over_radius: float, source: str, *, length
     if source == "calibrated":
         cal = dem.calibrate(rod, spacing_over_radius, length=length)
         return cal.contact_stiffness, cal.youngs_modulus_dem
-    kn = knak2022.published_contact_modulus(spacing_over_radius) * rod.radius
+    kn = knak2022.published_contact_modulus(spacing_over_radius, rod=rod) * rod.radius
     if not modulus:
         return kn, None
     scene = dem.study_row(rod, spacing_over_radius, contact_stiffness=kn, length=length)

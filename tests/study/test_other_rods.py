@@ -70,3 +70,9 @@ def test_study_runs_for_another_rod_from_the_library():
     res = run_study(cfg)
     m = res.models[0]
     assert m.stiffness_source == "calibrated" and math.isfinite(m.rss)
+
+
+def test_cli_simulate_refuses_the_published_stiffness_for_another_rod(capsys):
+    assert main(["simulate", "--radius", "0.01", "--stiffness", "published"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "only the calibrated stiffness applies" in err
