@@ -73,37 +73,56 @@ def axial_linear(inv_m, pi, pj, kn, offset, exc_p, fext, dt, steps, every, sens_
 @numba.njit(cache=True, nogil=True)
 def axial_chain(inv_m, kn, offset, exc_p, fext, dt, steps, every, sens_p, sens_q, out):
     """:func:`axial_linear` for a nearest-neighbour chain (contact c joins particles c and
-    c + 1): the same arithmetic in the same order (bit-identical results, tested), in three
-    branch-free passes over contiguous arrays per step (kick and drift; contact forces;
-    accelerations and kick) instead of six and a scatter through contact index arrays."""
+    c + 1): the same arithmetic in the same order (bit-identical results, tested), in two
+    branch-free passes over contiguous arrays per step instead of six and a scatter.
+
+    One pass computes each particle's acceleration, both half kicks (this step's second,
+    the next step's first) and the drift; the other the contact forces. Only the mid-step
+    velocity and two displacement buffers (swapped each step) are stored: the sensors'
+    velocity, acceleration and contact force are formed, by the same operations, before
+    the pass that would overwrite what they read.
+    """
     n = inv_m.shape[0]
     u = np.zeros(n)
-    v = np.zeros(n)
-    a = np.zeros(n)
-    fc = np.empty(n)
+    u_next = np.zeros(n)
+    v_mid = np.zeros(n)  # v + (dt/2) a before this step's force: the next kick's start
     F = np.zeros(n + 1)  # F[c + 1]: contact c; F[0] = F[n] = 0 (the free ends)
     ext = np.zeros(n)
     half = 0.5 * dt
     kick = 0.0  # step 0: no kick and no drift, only the forces and the record
-    drift = 0.0
+    # compression positive: F = K_n (overlap - u_int), as in _axial_forces
+    for c in range(n - 1):
+        F[c + 1] = offset[c] - kn[c] * (u[c + 1] - u[c])
     for s in range(0, steps + 1):
-        for i in range(n):
-            v[i] += kick * a[i]
-            u[i] += drift * v[i]
         for e in range(exc_p.shape[0]):
             ext[exc_p[e]] = fext[s, e] * inv_m[exc_p[e]]
-        # compression positive: F = K_n (overlap - u_int), as in _axial_forces
+        if s % every == 0:
+            row = s // every
+            for k in range(sens_p.shape[0]):
+                i = sens_p[k]
+                q = sens_q[k]
+                fc = (0.0 + F[i]) - F[i + 1]
+                ai = fc * inv_m[i] + ext[i]
+                if q == 0:
+                    out[row, k] = u[i]
+                elif q == 1:
+                    out[row, k] = v_mid[i] + kick * ai
+                elif q == 2:
+                    out[row, k] = ai
+                else:
+                    out[row, k] = fc
+        if s == steps:
+            break  # recorded; no drift past the end (the status checks the last state)
+        for i in range(n):
+            ai = ((0.0 + F[i]) - F[i + 1]) * inv_m[i] + ext[i]
+            w = (v_mid[i] + kick * ai) + half * ai
+            v_mid[i] = w
+            u_next[i] = u[i] + dt * w
+        u, u_next = u_next, u
         for c in range(n - 1):
             F[c + 1] = offset[c] - kn[c] * (u[c + 1] - u[c])
-        for i in range(n):
-            fc[i] = (0.0 + F[i]) - F[i + 1]
-            a[i] = fc[i] * inv_m[i] + ext[i]
-            v[i] += kick * a[i]
         kick = half
-        drift = dt
-        if s % every == 0:
-            _record_axial(u, v, a, fc, sens_p, sens_q, out, s // every)
-    return _status(u, v)
+    return _status(u, v_mid)
 
 
 @numba.njit(cache=True, nogil=True)

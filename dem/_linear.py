@@ -3,6 +3,7 @@ superposition (the eigenvectors of the chain's stiffness matrix)."""
 
 from __future__ import annotations
 
+import threading
 import weakref
 
 import numpy as np
@@ -87,8 +88,28 @@ def convolve_spectra(h, G, size: int):
     Every transform runs along a contiguous axis."""
     n = h.shape[0]
     H = sfft.rfft(np.ascontiguousarray(h.T), size)  # (sensors, freq)
-    y = sfft.irfft(G[:, None, :] * H[None, :, :], size)[:, :, :n]  # (runs, sensors, steps)
+    P = _product_buffer((G.shape[0], H.shape[0], H.shape[1]))
+    np.multiply(G[:, None, :], H[None, :, :], out=P)
+    y = sfft.irfft(P, size, overwrite_x=True)[:, :, :n]  # (runs, sensors, steps)
     return np.moveaxis(y, 1, 2)
+
+
+_workspace = threading.local()
+
+
+_WORKSPACE_MAX_BYTES = 64 * 2**20  # larger products are allocated per call, not kept
+
+
+def _product_buffer(shape):
+    """A per-thread buffer for the product spectrum, reused across calls: a fresh array of
+    a few MB is page-faulted in on every call, which took as long as the inverse FFT
+    (2.2 instead of 3.5 ms for the study's 11 bursts). At most 64 MiB is kept per thread."""
+    buf = getattr(_workspace, "product", None)
+    if buf is None or buf.shape != shape:
+        buf = np.empty(shape, dtype=complex)
+        if buf.nbytes <= _WORKSPACE_MAX_BYTES:
+            _workspace.product = buf
+    return buf
 
 
 def modal_signals(scene: Scene, particle: int, sensor_particle: int, forces, dt: float):
