@@ -2,7 +2,8 @@
 
 The Pochhammer-Chree root tracer for the longitudinal L(0,n), torsional T(0,n) and
 flexural F(m,n) modes: every branch, phase and group velocity, frequencies at given
-wavenumbers and zero-group-velocity points, with mpmath as the high-precision check.
+wavenumbers and zero-group-velocity points, mode shapes, energy velocity and the modes'
+excitation by a load, with mpmath as the high-precision check.
 
 ``import pochhammer`` is light: the compiled tracer (Numba) and SciPy's root finders are
 loaded when a function that needs them is first used. The study pipeline, the benchmarks
@@ -26,6 +27,7 @@ if TYPE_CHECKING:  # what the lazy names below resolve to (for type checkers and
                        modes_at, phase_velocity, zgv_points)
     from ._bar import bar_factors
     from ._determinant import determinant
+    from ._excitation import LOADS, Excitation, excitation
     from ._results import Branch, DispersionCurves, ModeSet, ZGVPoints
     from ._shapes import ModeShape
     from ._tracer import RTOL, TracerError
@@ -34,7 +36,7 @@ __all__ = [
     "Rod", "Pipe", "PAPER_ROD", "determinant", "modes_at", "dispersion", "phase_velocity",
     "group_velocity", "cutoff_frequencies", "frequencies_at", "zgv_points", "FAMILIES",
     "DispersionCurves", "Branch", "ModeSet", "ZGVPoints", "ModeShape", "TracerError", "RTOL",
-    "bar_factors",
+    "bar_factors", "excitation", "Excitation", "LOADS",
 ]
 
 __version__ = "0.1.0"
@@ -48,6 +50,7 @@ _LAZY = {
     "DispersionCurves": "._results", "Branch": "._results", "ModeSet": "._results",
     "ZGVPoints": "._results", "ModeShape": "._shapes",
     "TracerError": "._tracer", "RTOL": "._tracer", "bar_factors": "._bar",
+    "excitation": "._excitation", "Excitation": "._excitation", "LOADS": "._excitation",
 }
 
 

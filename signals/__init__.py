@@ -1,4 +1,5 @@
-"""signals: tone bursts, envelopes, peak-to-peak velocity, PCC, RSS and theoretical signals.
+"""signals: tone bursts, envelopes, velocity extractors, PCC, RSS, theoretical and multi-mode
+signals, propagation and dispersion correction, records in and out.
 
 SciPy-style: data first, explicit time bases, keyword-only options. Degenerate input
 warns (:class:`DegenerateSignalWarning`) and returns NaN; bad parameters raise.
@@ -9,6 +10,7 @@ from ._bursts import (BAND_LEVEL, DEFAULT_CYCLES, burst_band, burst_duration, to
                       tone_burst_spectrum)
 from ._group_delay import BandVelocity, group_delay_velocity, ridge_velocity
 from ._io import TIME_COLUMN, Record, read_csv
+from ._multimode import COMPONENTS, DELAY_TAPER, QUANTITIES, MultiModeResponse, multimode_response
 from ._propagate import (DEFAULT_PAD_FACTOR, MAX_AMPLITUDE_FACTOR, MAX_DROPPED_ENERGY, MAX_LOST_ENERGY,
                          mean_stress_from_surface_strain, propagate)
 from ._theory import WavenumberTable, l01_wavenumber_table, theoretical_signal, theoretical_signals
@@ -22,4 +24,5 @@ __all__ = ["tone_burst", "tone_burst_spectrum", "burst_duration", "DEFAULT_CYCLE
            "speed_window", "SPEED_MARGIN", "propagate", "MAX_DROPPED_ENERGY", "MAX_LOST_ENERGY",
            "DEFAULT_PAD_FACTOR", "Record", "read_csv", "TIME_COLUMN", "BandVelocity",
            "group_delay_velocity", "ridge_velocity",
-           "mean_stress_from_surface_strain", "MAX_AMPLITUDE_FACTOR"]
+           "mean_stress_from_surface_strain", "MAX_AMPLITUDE_FACTOR", "multimode_response",
+           "MultiModeResponse", "QUANTITIES", "COMPONENTS", "DELAY_TAPER"]
