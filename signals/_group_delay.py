@@ -129,29 +129,29 @@ def group_delay_velocity(t, x, travel_length: float, *, speed_range, frequency: 
 def ridge_velocity(t, x, travel_length: float, *, speed_range, frequency: float,
                    cycles: int = DEFAULT_CYCLES, window_periods: float = 4.0) -> BandVelocity:
     """Group velocity from a time-frequency ridge of one record: the short-time Fourier
-    transform (Hann window of ``window_periods`` periods of the burst's centre frequency,
-    hop of one sample in 16 of it), the time of the largest magnitude at the centre
-    frequency in the direct arrival's gate and in the echo's, v = 2L / (t_echo - t_direct).
-    Its time resolution is the window's; its bias is measured in docs/signals.md."""
-    from scipy.signal import ShortTimeFFT  # only here: `import signals` stays light
-    from scipy.signal.windows import hann
+    transform at the burst's centre frequency (Hann window of ``window_periods`` periods,
+    centred on every sample), the time of its largest magnitude in the direct arrival's
+    gate and in the echo's, v = 2L / (t_echo - t_direct). Its time resolution is the
+    window's; its bias is measured in docs/signals.md.
 
+    The one STFT row needed is the record demodulated at f0 and smoothed by the window,
+    a single FFT convolution, rather than a whole STFT of which one row is kept."""
     t, x, dt, L, c_min, c_max, f0, T = _check(t, x, travel_length, speed_range, frequency, cycles)
     window_periods = require_positive("window_periods", window_periods)
     nw = max(8, int(round(window_periods / f0 / dt)))
-    hop = max(1, nw // 16)
-    sft = ShortTimeFFT(hann(nw, sym=False), hop=hop, fs=1.0 / dt, mfft=fast_fft_length(4 * nw))
-    S = np.abs(sft.stft(x))
-    times = sft.t(x.size)
-    freqs = sft.f
-    j = int(np.argmin(np.abs(freqs - f0)))
-    row = S[j]
+    w = 0.5 * (1 - np.cos(2 * np.pi * np.arange(nw) / nw))  # periodic Hann
+    n = x.size
+    size = fast_fft_length(n + nw - 1)
+    demod = x * np.exp(-2j * np.pi * f0 * dt * np.arange(n))
+    full = sfft.ifft(sfft.fft(demod, size) * sfft.fft(w, size), size)
+    # full[c + nw // 2] sums the samples under the window centred on sample c
+    row = np.abs(full[nw // 2:nw // 2 + n])
     peaks = []
     for a, b in _packet_gates(L, c_min, c_max, T):
-        sel = np.flatnonzero((times >= a) & (times <= b))
+        sel = np.flatnonzero((t >= a) & (t <= b))
         if sel.size < 3:
             return BandVelocity(math.nan, np.array([]), np.array([]), False,
-                                "a packet gate holds fewer than 3 STFT frames")
+                                "a packet gate holds fewer than 3 samples")
         i = sel[int(np.argmax(row[sel]))]
         if i in (sel[0], sel[-1]) or i == 0 or i == row.size - 1:
             return BandVelocity(math.nan, np.array([]), np.array([]), False,
@@ -159,6 +159,6 @@ def ridge_velocity(t, x, travel_length: float, *, speed_range, frequency: float,
         y0, y1, y2 = np.log(row[i - 1:i + 2])
         den = y0 - 2 * y1 + y2
         shift = 0.5 * (y0 - y2) / den if den < 0 else 0.0
-        peaks.append(times[i] + shift * hop * dt)
+        peaks.append(t[i] + shift * dt)
     v = 2 * L / (peaks[1] - peaks[0])
     return BandVelocity(float(v), np.array([f0]), np.array([v]), bool(v > 0), "")

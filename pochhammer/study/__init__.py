@@ -13,7 +13,7 @@ uses the tracer, ``signals`` and ``dem`` together. Its steps pass frozen values:
 from .config import STIFFNESS_CHOICES, THEORY_DT, StudyConfig, count_interval
 from .design import design_search, run_design
 from .executors import DaskExecutor, SerialExecutor, make_executor
-from .models import (STIFFNESS_SOURCES, ModelProperties, chain_window, group_delay_velocities, measure,
+from .models import (STIFFNESS_SOURCES, ModelProperties, chain_window, band_velocities, BAND_METHODS, measure,
                      model_interactions, model_properties, model_stiffness, model_velocities,
                      properties_table, reference_velocities, rod_window, scores, signal_frequencies,
                      theory_signals)
@@ -33,5 +33,5 @@ __all__ = [
     "PROPERTY_COLUMNS", "OUTPUT_FILES", "check_out_dir", "MARKER", "RSS_COLUMNS",
     "model_properties", "model_interactions", "chain_window", "rod_window", "theory_signals",
     "reference_velocities", "scores", "METRICS", "count_interval", "design_search", "run_design",
-    "DesignPoint", "signal_frequencies", "group_delay_velocities",
+    "DesignPoint", "signal_frequencies", "band_velocities", "BAND_METHODS",
 ]

@@ -21,7 +21,7 @@ from .results import ModelVelocities
 __all__ = ["STIFFNESS_SOURCES", "model_stiffness", "ModelProperties", "properties_table",
            "model_properties", "model_interactions",
            "model_velocities", "measure", "rod_window", "chain_window", "theory_signals",
-           "reference_velocities", "scores", "signal_frequencies", "group_delay_velocities"]
+           "reference_velocities", "scores", "signal_frequencies", "band_velocities", "BAND_METHODS"]
 
 #: The two sources of a row's contact stiffness.
 STIFFNESS_SOURCES = ("published", "calibrated")
@@ -211,18 +211,30 @@ def model_velocities(cfg: StudyConfig, spacing_over_radius: float, contact_stiff
                            t if keep_signals else None)
 
 
-def group_delay_velocities(cfg: StudyConfig, t, signals, travel_length: float, windows) -> tuple:
-    """The cross-spectrum group delay (:func:`signals.group_delay_velocity`) of each far-end
-    signal (one row per frequency of ``cfg``) in its window (from :func:`rod_window` or
-    :func:`chain_window`; a reason there gives a flagged result): (velocities m/s, flags)."""
+#: The band extractors run beside the peak-to-peak one on every model's signals.
+BAND_METHODS = ("group_delay", "ridge")
+
+
+def band_velocities(cfg: StudyConfig, t, signals, travel_length: float, windows,
+                    method: str = "group_delay") -> tuple:
+    """Each far-end signal (one row per frequency of ``cfg``) measured in its window (from
+    :func:`rod_window` or :func:`chain_window`; a reason there gives a flagged result) by
+    the cross-spectrum group delay (:func:`signals.group_delay_velocity`) or the STFT
+    ridge (:func:`signals.ridge_velocity`): (velocities m/s, flags)."""
+    if method not in BAND_METHODS:
+        raise ValueError(f"method={method!r} must be one of {', '.join(map(repr, BAND_METHODS))}")
     vel, flags = [], []
     for k, (f, w) in enumerate(zip(cfg.frequencies, windows)):
         if isinstance(w, str):
             vel.append(math.nan)
             flags.append(w)
             continue
-        g = sg.group_delay_velocity(t, signals[k], travel_length, speed_range=w, frequency=f,
-                                    cycles=cfg.cycles, level=cfg.band_level)
+        if method == "group_delay":
+            g = sg.group_delay_velocity(t, signals[k], travel_length, speed_range=w, frequency=f,
+                                        cycles=cfg.cycles, level=cfg.band_level)
+        else:
+            g = sg.ridge_velocity(t, signals[k], travel_length, speed_range=w, frequency=f,
+                                  cycles=cfg.cycles)
         vel.append(g.velocity if g.ok else math.nan)
         flags.append(g.reason)
     return tuple(vel), tuple(flags)

@@ -25,7 +25,7 @@ from ..progress import Progress
 from .config import StudyConfig
 from .design import design_search, design_work
 from .executors import make_executor
-from .models import (chain_window, group_delay_velocities, model_interactions, model_properties,
+from .models import (band_velocities, chain_window, model_interactions, model_properties,
                      model_velocities, reference_velocities, rod_window, scores, signal_frequencies,
                      theory_signals)
 from .plots import MODEL_PLOTS, render_plots
@@ -73,13 +73,16 @@ def _score(cfg, props, mv, theory_cg, k_of) -> ModelResult:
     row = dem.row_geometry(cfg.rod, props.spacing_over_radius, length=cfg.length)
     windows = [chain_window(cfg, row, props.contact_stiffness, f, props.interaction)
                for f in cfg.frequencies]
-    gd_v, gd_flags = group_delay_velocities(cfg, mv.times, mv.signals, mv.travel_length, windows)
+    gd_v, gd_flags = band_velocities(cfg, mv.times, mv.signals, mv.travel_length, windows)
     rss_g, rss_g_m, n_g = scores(gd_v, theory_cg, theory_cg)[:3]
+    # the third: the STFT ridge at the centre frequency (its own bias is the theory row's)
+    ri_v, ri_flags = band_velocities(cfg, mv.times, mv.signals, mv.travel_length, windows, "ridge")
+    rss_r, rss_r_m, n_r = scores(ri_v, theory_cg, theory_cg)[:3]
     return ModelResult(props.spacing_over_radius, props.stiffness_source, props.contact_stiffness,
                        props.contact_modulus, props.youngs_modulus_dem, mv, rss, rss_m, n_m, pcc,
                        ref_v, ref_flags, rss_s, rss_s_m, n_s, props.interaction,
                        props.youngs_modulus_end_force, ref_signals, gd_v, gd_flags, rss_g, rss_g_m,
-                       n_g)
+                       n_g, ri_v, ri_flags, rss_r, rss_r_m, n_r)
 
 
 def _tasks(cfg: StudyConfig, theory_cg=None, k_of=None) -> list:
@@ -120,8 +123,10 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
             # meanwhile, here: the theoretical row, by both extractors on the same signals
             theory_x = theory_signals(cfg, cfg.length, k_of)
             theory_p2p, theory_flags = theory_velocities(cfg, k_of, prog, theory_x)
-            theory_gd = group_delay_velocities(cfg, cfg.theory_times, theory_x, cfg.length,
-                                               [rod_window(cfg, f) for f in cfg.frequencies])
+            rod_windows = [rod_window(cfg, f) for f in cfg.frequencies]
+            theory_gd = band_velocities(cfg, cfg.theory_times, theory_x, cfg.length, rod_windows)
+            theory_ridge = band_velocities(cfg, cfg.theory_times, theory_x, cfg.length, rod_windows,
+                                           "ridge")
             models = []
             for m in pending:
                 models.append(m)
@@ -153,7 +158,7 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
                 ex.shutdown()
     result = StudyResult(cfg, tuple(float(v) for v in theory_cg), theory_p2p, theory_flags, models,
                          optimum, optimum_rss, search_rows, refinement, sensitivity, design,
-                         design_points, *theory_gd)
+                         design_points, *theory_gd, *theory_ridge)
     if stream is not None:
         print_tables(result, stream)
     if out_dir is not None:

@@ -28,7 +28,8 @@ PROPERTY_COLUMNS = ("spacing_over_radius", "stiffness_source", "interaction", "p
 RSS_COLUMNS = ("spacing_over_radius", "stiffness_source", "interaction", "rss_m2_s2",
                "rss_measured_m2_s2", "frequencies_measured", "rss_signal_m2_s2",
                "rss_signal_measured_m2_s2", "frequencies_signal_measured", "rss_group_delay_m2_s2",
-               "rss_group_delay_measured_m2_s2", "frequencies_group_delay_measured")
+               "rss_group_delay_measured_m2_s2", "frequencies_group_delay_measured", "rss_ridge_m2_s2",
+               "rss_ridge_measured_m2_s2", "frequencies_ridge_measured")
 #: Every file a study writes (plots only where they apply).
 OUTPUT_FILES = ("study.json", "properties.csv", "rss.csv", "velocities.png", "signals.png",
                 "pcc.png", "rss_vs_spacing.png", "design_landscape.png")
@@ -80,13 +81,16 @@ def print_tables(result: StudyResult, stream) -> None:
     for m in result.models:
         print(f"  {m.label:<26} " + " ".join(f"{x:7.1f}" for x in m.velocities.velocities_m_s),
               file=stream)
-    print("by the cross-spectrum group delay (m/s; RSS against c_g in (m/s)^2):", file=stream)
-    print("  theory group delay         " + " ".join(f"{x:7.1f}" for x in result.theory_group_delay_m_s),
-          file=stream)
-    for m in result.models:
-        print(f"  {m.label:<26} " + " ".join(f"{x:7.1f}" for x in m.velocities_group_delay_m_s)
-              + f"   RSS {m.rss_group_delay:.4g} ({m.frequencies_group_delay_measured} measured: "
-              f"{m.rss_group_delay_measured:.4g})", file=stream)
+    for title, theory, key in (("the cross-spectrum group delay", result.theory_group_delay_m_s,
+                                "group_delay"), ("the STFT ridge", result.theory_ridge_m_s, "ridge")):
+        print(f"by {title} (m/s; RSS against c_g in (m/s)^2):", file=stream)
+        print(f"  theory {key.replace('_', ' '):<19} " + " ".join(f"{x:7.1f}" for x in theory),
+              file=stream)
+        for m in result.models:
+            v = getattr(m, f"velocities_{key}_m_s")
+            print(f"  {m.label:<26} " + " ".join(f"{x:7.1f}" for x in v)
+                  + f"   RSS {getattr(m, f'rss_{key}'):.4g} ({getattr(m, f'frequencies_{key}_measured')} "
+                  f"measured: {getattr(m, f'rss_{key}_measured'):.4g})", file=stream)
     for src in ("published", "calibrated"):
         if src in cfg.sources:
             print(f"best {src}: d = {result.best(src)}R by RSS, {result.best(src, 'rss_signal')}R by "
@@ -128,7 +132,8 @@ def _write_csvs(result: StudyResult, data: dict, folder: Path) -> None:
                         m["rss_measured"], m["frequencies_measured"], m["rss_signal"],
                         m["rss_signal_measured"], m["frequencies_signal_measured"],
                         m["rss_group_delay"], m["rss_group_delay_measured"],
-                        m["frequencies_group_delay_measured"]] + m["velocities_m_s"])
+                        m["frequencies_group_delay_measured"], m["rss_ridge"], m["rss_ridge_measured"],
+                        m["frequencies_ridge_measured"]] + m["velocities_m_s"])
 
 
 def _foreign_entries(out: Path) -> list:

@@ -133,6 +133,9 @@ class ModelResult:
     rss_group_delay, rss_group_delay_measured : float
         Their RSS against c_g over every frequency (NaN if one is missing) and over the
         measured ones, (m/s)^2; ``frequencies_group_delay_measured`` counts the latter.
+    velocities_ridge_m_s, flags_ridge, rss_ridge, rss_ridge_measured, frequencies_ridge_measured
+        The same by the STFT ridge (:func:`signals.ridge_velocity`), whose own bias
+        against c_g is the theoretical row's (``theory_ridge_m_s``).
     """
 
     spacing_over_radius: float
@@ -158,6 +161,11 @@ class ModelResult:
     rss_group_delay: float = math.nan
     rss_group_delay_measured: float = math.nan
     frequencies_group_delay_measured: int = 0
+    velocities_ridge_m_s: tuple = ()
+    flags_ridge: tuple = ()
+    rss_ridge: float = math.nan
+    rss_ridge_measured: float = math.nan
+    frequencies_ridge_measured: int = 0
 
     @property
     def label(self) -> str:
@@ -186,7 +194,11 @@ class ModelResult:
                     flags_group_delay=list(self.flags_group_delay),
                     rss_group_delay=self.rss_group_delay,
                     rss_group_delay_measured=self.rss_group_delay_measured,
-                    frequencies_group_delay_measured=self.frequencies_group_delay_measured)
+                    frequencies_group_delay_measured=self.frequencies_group_delay_measured,
+                    velocities_ridge_m_s=list(self.velocities_ridge_m_s),
+                    flags_ridge=list(self.flags_ridge), rss_ridge=self.rss_ridge,
+                    rss_ridge_measured=self.rss_ridge_measured,
+                    frequencies_ridge_measured=self.frequencies_ridge_measured)
 
 
 @dataclass(frozen=True)
@@ -264,6 +276,8 @@ class StudyResult:
     theory_group_delay_m_s, theory_group_delay_flags : tuple
         The cross-spectrum group delay on the theoretical signals over the rod's length
         (its own bias against c_g), NaN with its reason where not measured.
+    theory_ridge_m_s, theory_ridge_flags : tuple
+        The same by the STFT ridge.
     """
 
     config: StudyConfig
@@ -280,6 +294,8 @@ class StudyResult:
     design_points: tuple = ()
     theory_group_delay_m_s: tuple = ()
     theory_group_delay_flags: tuple = ()
+    theory_ridge_m_s: tuple = ()
+    theory_ridge_flags: tuple = ()
 
     @property
     def signal_frequencies_hz(self) -> tuple:
@@ -339,6 +355,8 @@ class StudyResult:
             theory_flags=list(self.theory_flags),
             theory_group_delay_m_s=list(self.theory_group_delay_m_s),
             theory_group_delay_flags=list(self.theory_group_delay_flags),
+            theory_ridge_m_s=list(self.theory_ridge_m_s),
+            theory_ridge_flags=list(self.theory_ridge_flags),
             signal_frequencies_hz=list(self.signal_frequencies_hz),
             extractor_bias_m_s=list(self.extractor_bias_m_s),
             models=[m.to_dict(cfg.frequencies) for m in self.models],

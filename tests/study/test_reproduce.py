@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+import dem
 import pochhammer as ph
 from pochhammer import knak2022
 from pochhammer import study as st
@@ -122,6 +123,38 @@ def test_rss_signal_is_against_the_extractor_on_the_theoretical_signal(short_run
         assert np.allclose(m.reference_velocities_m_s, ref, rtol=1e-9, atol=0)
         assert m.rss_signal == pytest.approx(float(((v - np.asarray(ref)) ** 2).sum()), rel=1e-6)
         assert m.frequencies_signal_measured == len(SHORT.frequencies)
+
+
+def test_every_model_is_measured_by_all_three_extractors(short_run):
+    """Beside the peak-to-peak velocities each model carries the group-delay and ridge
+    ones: the same signals, in the same windows, by sg.group_delay_velocity and
+    sg.ridge_velocity; each RSS is the sum of squares against the tracer's c_g; and the
+    theoretical row's group delay lies within 1 m/s of c_g, the ridge within 1 %."""
+    import signals as sg
+
+    result, out = short_run
+    cfg = result.config
+    cg = np.asarray(result.theory_group_velocity_m_s)
+    assert np.all(np.abs(np.asarray(result.theory_group_delay_m_s) - cg) <= 1.0)
+    assert np.all(np.abs(np.asarray(result.theory_ridge_m_s) - cg) <= 0.01 * cg)
+    data = json.loads((out / "study.json").read_text())
+    for m, d in zip(result.models, data["models"]):
+        for key in ("group_delay", "ridge"):
+            v = np.asarray(getattr(m, f"velocities_{key}_m_s"))
+            assert v.size == len(cfg.frequencies) and np.all(np.isfinite(v))
+            assert getattr(m, f"rss_{key}") == pytest.approx(float(np.sum((v - cg) ** 2)), rel=1e-12)
+            assert d[f"velocities_{key}_m_s"] == list(v)
+    # one model's ridge velocity, re-measured here by the public functions
+    m = result.models[0]
+    mv = st.model_velocities(cfg, m.spacing_over_radius, m.contact_stiffness, keep_signals=True)
+    window = st.chain_window(cfg, dem.row_geometry(cfg.rod, m.spacing_over_radius, length=cfg.length),
+                             m.contact_stiffness, cfg.frequencies[0], m.interaction)
+    r = sg.ridge_velocity(mv.times, mv.signals[0], mv.travel_length, speed_range=window,
+                          frequency=cfg.frequencies[0], cycles=cfg.cycles)
+    assert r.velocity == m.velocities_ridge_m_s[0]
+    with (out / "rss.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert [float(r["rss_ridge_m2_s2"]) for r in rows] == [m.rss_ridge for m in result.models]
 
 
 def test_calibrated_models_meet_the_rod_modulus(short_run):
