@@ -63,15 +63,23 @@ def envelope(x, *, axis: int = -1):
     scale = _power_of_two(np.max(np.abs(x)))
     m = fast_fft_length(n)
     xs = x / scale
-    return np.sqrt(xs * xs + _hilbert(xs, m, axis) ** 2) * scale
+    # in place from here on: fresh arrays of this size cost as much to fault in as the FFTs
+    env = _hilbert(xs, m, axis)
+    env *= env
+    xs *= xs
+    env += xs
+    np.sqrt(env, out=env)
+    env *= scale
+    return env
 
 
 def _hilbert(x, m: int, axis: int):
     """The Hilbert transform of x zero-padded to m samples along ``axis``, on x's own
-    samples: the imaginary part of scipy.signal.hilbert's analytic signal, whose real part
-    is x itself. From two real FFTs (half the work of the complex inverse transform), and
-    written here so that ``import signals`` does not load scipy.signal (and scipy.stats
-    with it), 0.7 s of import for one transform."""
+    samples (a view of the m-sample transform): the imaginary part of
+    scipy.signal.hilbert's analytic signal, whose real part is x itself. From two real
+    FFTs (half the work of the complex inverse transform), and written here so that
+    ``import signals`` does not load scipy.signal (and scipy.stats with it), 0.7 s of
+    import for one transform."""
     n = x.shape[axis]
     X = sfft.rfft(x, m, axis=axis)
     h = np.full(X.shape[axis], -1j)
@@ -80,7 +88,10 @@ def _hilbert(x, m: int, axis: int):
         h[-1] = 0.0
     shape = [1] * X.ndim
     shape[axis] = h.size
-    return np.take(sfft.irfft(X * h.reshape(shape), m, axis=axis), np.arange(n), axis=axis)
+    X *= h.reshape(shape)
+    index = [slice(None)] * X.ndim
+    index[axis] = slice(0, n)
+    return sfft.irfft(X, m, axis=axis, overwrite_x=True)[tuple(index)]
 
 
 def pcc(a, b) -> float:

@@ -73,7 +73,7 @@ def check_record(t, x, travel_length, speed_range) -> tuple:
     if t.size < 8:
         raise ValueError(f"t holds {t.size} samples; need at least 8")
     dt = t[1] - t[0]
-    if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=0):
+    if not np.max(np.abs(np.diff(t) - dt)) <= 1e-6 * abs(dt):  # np.allclose's test, half the time
         raise ValueError("t must be uniformly spaced")
     L = require_positive("travel_length", travel_length)
     try:
