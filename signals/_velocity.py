@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -144,18 +145,43 @@ def _subsample_peak(t, env, i):
 
 
 def _half_width(env, i):
-    """Samples from peak i to where the envelope first falls below half of it, each side."""
+    """Samples from peak i to where the envelope first falls below half of it, each side.
+
+    Searched outwards in chunks that double, not over the whole record: a packet's
+    half-width is a small part of it."""
     half = 0.5 * env[i]
-    below = np.flatnonzero(env[:i] < half)
-    lo = int(below[-1]) + 1 if below.size else 0
-    above = np.flatnonzero(env[i:] < half)
-    hi = i + int(above[0]) if above.size else env.size
+    lo, hi = 0, env.size
+    span = 256
+    start = i
+    while start > 0:  # the last sample below half before i
+        a = max(0, start - span)
+        below = np.flatnonzero(env[a:start] < half)
+        if below.size:
+            lo = a + int(below[-1]) + 1
+            break
+        start, span = a, 2 * span
+    span = 256
+    start = i
+    while start < env.size:  # the first sample below half from i on
+        b = min(env.size, start + span)
+        above = np.flatnonzero(env[start:b] < half)
+        if above.size:
+            hi = start + int(above[0])
+            break
+        start, span = b, 2 * span
     return lo, hi
+
+
+@lru_cache(maxsize=256)
+def _hann(n: int) -> np.ndarray:
+    w = np.hanning(n)
+    w.setflags(write=False)
+    return w
 
 
 def _centroid(x, dt, lo, hi):
     """Power-weighted mean frequency (Hz) of x[lo:hi] under a Hann window."""
-    seg = x[lo:hi] * np.hanning(hi - lo)
+    seg = x[lo:hi] * _hann(hi - lo)
     m = fast_fft_length(seg.size)  # zero padding only samples the same spectrum finer
     p = np.abs(np.fft.rfft(seg, m)) ** 2
     f = np.fft.rfftfreq(m, dt)
