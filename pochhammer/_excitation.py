@@ -170,7 +170,8 @@ class Excitation:
 
 
 def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0, load="uniform",
-               radius: float | None = None, angle: float = 0.0, end: bool = True) -> Excitation:
+               radius: float | None = None, angle: float = 0.0, end: bool = True,
+               progress: bool | None = False) -> Excitation:
     """The amplitude with which a load on a rod's section launches each propagating mode.
 
     Normal-mode theory of the lossless waveguide (B. A. Auld, Acoustic Fields and Waves
@@ -202,6 +203,9 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
         True (default): twice the response to a section load of an infinite rod, which
         is the end load of a semi-infinite rod exactly for a torque and in the bar
         limit; False: the section load itself (half the energy each way).
+    progress : bool or None
+        A bar on stderr while the roots' mode shapes are integrated (True; None: when
+        stderr is a terminal).
 
     Raises
     ------
@@ -212,6 +216,7 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
     """
     from ._api import dispersion
     from ._rod import Rod
+    from .progress import Progress
     from ._tracer import TracerError
     from .checks import require_finite
 
@@ -235,6 +240,7 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
     cm, sm = math.cos(order * angle), math.sin(order * angle)
     factor = 2.0 if end else 1.0
     rows = []
+    bar = Progress(sum(b.frequency.size for b in curves.branches), "excitation", enabled=progress)
     for b in curves.branches:
         bad = ~np.asarray(b.converged, dtype=bool)
         if bad.any():
@@ -261,6 +267,8 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
             else:
                 u = (alpha * U[0] * cm, alpha * V[0] * sm, alpha * s * 1j * W[0] * cm)
             rows.append((f, b.mode, b.label, s * k, abs(cg), u))
+            bar.advance()
+    bar.__exit__(None, None, None)
     rows.sort(key=lambda row: (row[0], row[1]))
     return Excitation(np.array([r[0] for r in rows], dtype=float), np.array([r[1] for r in rows], dtype=int),
                       tuple(r[2] for r in rows), np.array([r[3] for r in rows], dtype=float),

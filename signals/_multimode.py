@@ -18,7 +18,7 @@ import numpy as np
 from scipy import fft as sfft
 
 import pochhammer
-from pochhammer.checks import as_float_array, require_finite, require_positive
+from pochhammer.checks import as_float_array, require_positive
 
 from ._analysis import fast_fft_length
 from ._propagate import MAX_DROPPED_ENERGY, MAX_LOST_ENERGY, _one_sided_energy
@@ -104,7 +104,19 @@ class MultiModeResponse:
 
     @property
     def unit(self) -> str:
+        """The signals' unit: "m/s" or "strain"."""
         return "m/s" if self.quantity == "velocity" else "strain"
+
+    def to_dict(self) -> dict:
+        """Plain-Python form (JSON-ready): the sensor, the flags and every signal."""
+        return dict(quantity=self.quantity, component=self.component, unit=self.unit,
+                    distance_m=self.distance, radius_m=self.radius, angle_rad=self.angle,
+                    family=self.family, order=self.order, end=self.end, ok=self.ok,
+                    reason=self.reason, dropped_energy=self.dropped_energy,
+                    late_energy={k: float(v) for k, v in self.late_energy.items()},
+                    precursor_energy=self.precursor_energy, max_delay_s=self.max_delay,
+                    near_cutoff_energy=self.near_cutoff_energy, times_s=self.times.tolist(),
+                    total=self.total.tolist(), modes={k: v.tolist() for k, v in self.modes.items()})
 
     def to_record(self):
         """A :class:`signals.Record` with the total and each mode as channels (named
@@ -153,7 +165,8 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
                        max_delay: float | None = None,
                        max_dropped_energy: float = MAX_DROPPED_ENERGY,
                        max_lost_energy: float = MAX_LOST_ENERGY,
-                       max_near_cutoff_energy: float = MAX_LOST_ENERGY) -> MultiModeResponse:
+                       max_near_cutoff_energy: float = MAX_LOST_ENERGY,
+                       progress: bool | None = False) -> MultiModeResponse:
     """The signal at ``distance`` from a loaded end, summed over every propagating mode.
 
     Parameters
@@ -209,6 +222,9 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
     max_near_cutoff_energy : float
         The result is flagged (``ok=False``) when more than this share of its spectral
         energy lies at lines near a cutoff (see ``near_cutoff_energy``).
+    progress : bool or None
+        A bar on stderr while the modes are weighted line by line (True; None: when
+        stderr is a terminal).
 
     Returns
     -------
@@ -227,11 +243,9 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
         raise ValueError(f"load_history must be one-dimensional with at least 2 samples; got shape {x.shape}")
     dt = require_positive("dt", dt)
     z = require_positive("distance", distance)
-    if not isinstance(rod, pochhammer.Rod):
-        raise ValueError(f"rod={rod!r} must be a pochhammer.Rod (mode shapes of a Pipe are not "
-                         "available yet)")
-    if family not in _FAMILY_COMPONENTS:
-        raise ValueError(f"family={family!r} must be 'longitudinal', 'torsional' or 'flexural'")
+    # the rod, family, order, load and sensor point as the excitation checks them, up front
+    pochhammer.excitation(rod, [], family=family, order=order, load=load, radius=radius, angle=angle,
+                          end=end)
     if quantity not in QUANTITIES:
         raise ValueError(f"quantity={quantity!r} must be one of {', '.join(map(repr, QUANTITIES))}")
     if component is None:
@@ -244,13 +258,8 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
     if quantity == "strain" and (component != "axial" or family == "torsional"):
         raise ValueError("quantity='strain' is the axial strain: component must be 'axial', and the "
                          "torsional family has none")
-    a = rod.radius
-    r0 = a if radius is None else require_finite("radius", radius)
-    if not 0 <= r0 <= a * (1 + 1e-12):
-        raise ValueError(f"radius={radius!r} m must lie in [0, {a!r}] (the rod's radius)")
-    angle = require_finite("angle", angle)
-    if not isinstance(end, (bool, np.bool_)):
-        raise ValueError(f"end={end!r} must be True or False")
+    r0 = rod.radius if radius is None else float(radius)
+    angle = float(angle)
     n = x.size
     record = n * dt
     tau_max = 2 * record if max_delay is None else require_positive("max_delay", max_delay)
@@ -260,16 +269,12 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
     max_dropped_energy = require_positive("max_dropped_energy", max_dropped_energy)
     max_lost_energy = require_positive("max_lost_energy", max_lost_energy)
     max_near_cutoff_energy = require_positive("max_near_cutoff_energy", max_near_cutoff_energy)
-    # the excitation's own parameters (order, load), checked before any work
-    pochhammer.excitation(rod, [], family=family, order=order, load=load, radius=r0, angle=angle,
-                          end=end)
 
     m = fast_fft_length(n + int(math.ceil((1 + DELAY_TAPER) * tau_max / dt)) + 1)
     X = sfft.rfft(x, m)
     f = sfft.rfftfreq(m, dt)
     energy = _one_sided_energy(X, m)
     total_energy = float(energy.sum())
-    labels: dict = {}
     if total_energy == 0:
         zero = np.zeros(n)
         return MultiModeResponse(np.arange(n) * dt, zero, {}, quantity, component, z, r0, angle,
@@ -303,7 +308,7 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
         add(label, 0, factor * h, _delay_weight(z / c, tau_max))
     if j_hi >= 1:
         _modal_lines(rod, f[1:j_hi + 1], family, order, load, r0, angle, quantity, component, z,
-                     tau_max, end, lambda lab, i, h, wgt, kz: add(lab, i + 1, h, wgt, kz))
+                     tau_max, end, lambda lab, i, h, wgt, kz: add(lab, i + 1, h, wgt, kz), progress)
     parts = {lab: sfft.irfft(Y[lab], m) for lab in sorted(Y, key=_label_key)}
     full = sum(parts.values()) if parts else np.zeros(m)
     e_all = float(np.sum(full * full))
@@ -364,12 +369,12 @@ def _static_line(rod, family, quantity, component, r0):
 
 
 def _modal_lines(rod, freqs, family, order, load, radius, angle, quantity, component, z,
-                 tau_max, end, add):
+                 tau_max, end, add, progress=False):
     """Every propagating root at each line (:func:`pochhammer.excitation`): its transfer
     in numpy's exp(+i omega t) convention, per unit load, passed to
     ``add(label, line, h, w, kz)`` with w its delay weight and kz = |k| z."""
     ex = pochhammer.excitation(rod, freqs, family=family, order=order, load=load, radius=radius,
-                               angle=angle, end=end)
+                               angle=angle, end=end, progress=progress)
     col = {"radial": 0, "tangential": 1, "axial": 2}[component]
     idx = np.searchsorted(freqs, ex.frequency)
     for i, j in enumerate(idx):

@@ -205,6 +205,20 @@ def test_lines_near_a_cutoff_are_flagged():
     assert far.ok and far.near_cutoff_energy == 0.0
 
 
+def test_the_result_exports_itself(tmp_path):
+    """CSV through signals.Record (read back exactly) and a JSON-ready dict."""
+    import json
+
+    dt, n = 5e-8, 4000
+    _, F = _burst(100e3, dt, n)
+    r = sg.multimode_response(F, dt=dt, rod=ROD, distance=0.05)
+    back = sg.read_csv(r.to_csv(tmp_path / "m.csv"))
+    assert back.names == ("total_velocity_m_s", "L(0_1)_velocity_m_s")
+    np.testing.assert_array_equal(back.data[0], r.total)
+    d = json.loads(json.dumps(r.to_dict()))
+    assert d["ok"] is True and d["unit"] == "m/s" and d["total"] == r.total.tolist()
+
+
 @pytest.mark.parametrize("kw, match", [
     (dict(distance=0.0), "distance"),
     (dict(family="flexural", order=2), "order"),
