@@ -472,6 +472,12 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"{command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader stopped early (`pochhammer curves | head`): no message, and stdout
+        # pointed at /dev/null so that the interpreter's final flush does not fail again;
+        # the status a Unix tool killed by SIGPIPE gives
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except _package_errors() as exc:
         print(f"{command}: error: {_first_line(exc)}", file=sys.stderr)
         return 2

@@ -100,3 +100,15 @@ def test_reproduce_short_run_writes_its_outputs(tmp_path):
     assert p.returncode == 0, p.stderr
     assert "RSS" in p.stdout and "best published" in p.stdout
     assert (tmp_path / "o" / "study.json").exists() and (tmp_path / "o" / "rss.csv").exists()
+
+
+def test_a_reader_that_stops_early_gets_no_error_message():
+    """`pochhammer curves | head -1`: the first line, and nothing on stderr (it used to
+    print "error: [Errno 32] Broken pipe" and exit 2, as if the input were wrong)."""
+    import subprocess
+    import sys
+
+    p = subprocess.run(f"{sys.executable} -m pochhammer curves --points 2000 | head -1", shell=True,
+                       capture_output=True, text=True, timeout=120)
+    assert p.stdout.startswith("rod:") and p.stdout.count("\n") == 1
+    assert p.stderr == ""
