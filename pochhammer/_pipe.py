@@ -128,3 +128,42 @@ def torsional_pipe_zeros(eta: float, q_limit: float) -> np.ndarray:
     limit = 2.0 ** math.ceil(math.log2(limit))  # cache by power of two
     z = _zeros(float(eta), limit)
     return z[z <= q_limit]
+
+
+def torsional_shape_dimensionless(x: float, w: float, eta: float, r):
+    """T(0,n) of the pipe at a root: V(r) and its two stresses (shear modulus 1, r in
+    units of the outer radius), normalised so that max |V| over r is 1 and positive.
+
+    V = r for T(0,1) (beta = 0, the rigid twist); otherwise the traction-free combination
+    V = Y2(beta a) J1(beta r) - J2(beta a) Y1(beta r), whose traction
+    V' - V/r = -beta [Y2(beta a) J2(beta r) - J2(beta a) Y2(beta r)] vanishes at r = a by
+    construction and at r = b at a root. sigma_thetaz / (i mu) = x V.
+    Returns (V, s_rtheta, s_thetaz) on ``r``.
+    """
+    from scipy import special
+
+    r = np.asarray(r, dtype=float)
+    q2 = w * w - x * x
+    if q2 <= 1e-24 * max(1.0, w * w):  # T(0,1): beta = 0
+        V, s_rt = r.copy(), np.zeros_like(r)
+    else:
+        q = math.sqrt(q2)
+        ja, ya = special.jv(2, q * eta), special.yv(2, q * eta)
+        V = ya * special.jv(1, q * r) - ja * special.yv(1, q * r)
+        s_rt = -q * (ya * special.jv(2, q * r) - ja * special.yv(2, q * r))
+    big = V[int(np.argmax(np.abs(V)))] if V.size else 1.0
+    return V / big, s_rt / big, x * V / big
+
+
+def torsional_energy_velocity_dimensionless(x: float, w: float, eta: float, points: int | None = None):
+    """c_e / c_s = P / (T + V) of a pipe's T(0,n) by Gauss-Legendre quadrature over the
+    wall, and T / V (kinetic over potential energy; 1 for a propagating mode)."""
+    n = int(points if points is not None else 40 + 2 * (x + w))
+    t, wt = np.polynomial.legendre.leggauss(n)
+    r = eta + 0.5 * (1 - eta) * (t + 1)
+    wt = 0.5 * (1 - eta) * wt * r  # r dr
+    V, s_rt, s_tz = torsional_shape_dimensionless(x, w, eta, r)
+    power = 0.5 * w * np.sum(wt * V * s_tz)
+    kinetic = 0.25 * w * w * np.sum(wt * V * V)
+    potential = 0.25 * np.sum(wt * (s_rt * s_rt + s_tz * s_tz))
+    return float(power / (kinetic + potential)), float(kinetic / potential)

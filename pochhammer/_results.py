@@ -86,29 +86,44 @@ class ModeSet:
         if self.rod is None:
             raise ValueError("this ModeSet has no rod; make it with pochhammer.modes_at")
         rod = self.rod
-        if hasattr(rod, "inner_radius"):
-            raise ValueError("mode shapes and energy velocity of a Pipe are not available yet "
-                             "(its T(0,n) modes have c_e = c_g exactly: see group_velocity)")
+        if hasattr(rod, "inner_radius") and self.family != "torsional":
+            raise ValueError(f"mode shapes of a Pipe's {self.family} modes are not available yet "
+                             "(its torsional ones are)")
         return i, rod, self.wavenumber[i] * rod.radius, 2 * math.pi * self.frequency * rod.radius / rod.c_s
 
     def mode_shape(self, i: int, r=None):
         """Displacements and stresses of root ``i`` over the radius: a
         :class:`pochhammer.ModeShape`.
 
-        ``r``: radii, m, in [0, a] (default 201 points from the axis to the surface).
+        ``r``: radii, m, in [0, a] (default 201 points from the axis to the surface);
+        for a pipe in [inner, outer] radius (default 201 points across the wall).
         The profile is built from the null vector of the traction matrix at the root
-        (see :mod:`pochhammer._shapes` for the fields and the normalisation).
+        (see :mod:`pochhammer._shapes` for the fields and the normalisation); a pipe's
+        T(0,n) (the only pipe family traced so far) in closed form,
+        u_theta = Y2(beta a) J1(beta r) - J2(beta a) Y1(beta r), or r for T(0,1).
         """
         from ._shapes import ModeShape, mode_shape_dimensionless
         from .checks import as_float_array
 
         i, rod, x, w = self._root(i)
         a = rod.radius
-        rr = np.linspace(0.0, a, 201) if r is None else as_float_array("r", r, minimum=0.0)
-        if np.any(rr > a * (1 + 1e-12)):
-            raise ValueError(f"r holds {float(rr.max())!r} m, outside the rod (radius {a!r} m)")
-        (U, V, W), st, trac = mode_shape_dimensionless(self.family, self.order, x, w,
-                                                       rod.speed_ratio_squared, rr / a)
+        inner = getattr(rod, "inner_radius", 0.0)
+        rr = np.linspace(inner, a, 201) if r is None else as_float_array("r", r, minimum=0.0)
+        if np.any(rr > a * (1 + 1e-12)) or np.any(rr < inner * (1 - 1e-12)):
+            raise ValueError(f"r holds values outside the section ({inner!r} to {a!r} m)")
+        if inner > 0:  # a pipe's T(0,n): u_theta only, in closed form
+            from ._pipe import torsional_shape_dimensionless
+
+            eta = rod.radius_ratio
+            V, s_rt, s_tz = torsional_shape_dimensionless(x, w, eta, np.concatenate([rr / a, [eta, 1.0]]))
+            smax = max(np.max(np.abs(s_rt)), np.max(np.abs(s_tz)), 1e-300)
+            trac = float(max(abs(s_rt[-2]), abs(s_rt[-1])) / smax)
+            z = np.zeros(rr.size)
+            U, V, W = z, V[:-2], z
+            st = {"rr": z, "rt": s_rt[:-2], "rz": z, "tt": z, "zz": z, "tz": s_tz[:-2]}
+        else:
+            (U, V, W), st, trac = mode_shape_dimensionless(self.family, self.order, x, w,
+                                                           rod.speed_ratio_squared, rr / a)
         mu = rod.shear_modulus / a  # stress per metre of displacement
         return ModeShape(rr, U, V, W, mu * st["rr"], mu * st["rt"], mu * st["rz"], mu * st["tt"],
                          mu * st["zz"], mu * st["tz"], self.label[i], self.frequency,
@@ -128,8 +143,13 @@ class ModeSet:
             if w == 0.0:  # omega = 0: the limit along the branch, as for group_velocity
                 out[i] = self.group_velocity[i]
                 continue
-            ce, _ = energy_velocity_dimensionless(self.family, self.order, x, w,
-                                                  rod.speed_ratio_squared)
+            if hasattr(rod, "inner_radius"):
+                from ._pipe import torsional_energy_velocity_dimensionless
+
+                ce, _ = torsional_energy_velocity_dimensionless(x, w, rod.radius_ratio)
+            else:
+                ce, _ = energy_velocity_dimensionless(self.family, self.order, x, w,
+                                                      rod.speed_ratio_squared)
             out[i] = ce * rod.c_s
         return out
 

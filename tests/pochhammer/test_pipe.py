@@ -73,5 +73,40 @@ def test_other_families_of_a_pipe_are_refused_clearly():
     for fam, order in [("longitudinal", 0), ("flexural", 1)]:
         with pytest.raises(ValueError, match="not available for a Pipe"):
             ph.dispersion(p, [1e3], family=fam, order=order)
-    with pytest.raises(ValueError, match="not available yet"):
-        ph.modes_at(p, 1e5, family="torsional").mode_shape(0)
+    with pytest.raises(ValueError, match="outside the section"):
+        ph.modes_at(p, 1e5, family="torsional").mode_shape(0, r=[0.0])
+
+
+@pytest.mark.parametrize("eta", [0.1, 0.5, 0.95])
+def test_pipe_torsional_shapes_are_free_on_both_surfaces_and_obey_navier(eta):
+    """No reference needed: the traction sigma_rtheta vanishes on r = a and r = b to
+    round-off; V'' + V'/r - V/r^2 + beta^2 V = 0 inside (finite differences of the
+    returned profile); T(0,1) is the rigid twist u_theta = r / b; c_e = c_g to 1e-10 and
+    kinetic = potential energy, by quadrature over the wall."""
+    from pochhammer._pipe import torsional_energy_velocity_dimensionless
+
+    p = _pipe(eta)
+    f = 1.2 * ph.cutoff_frequencies(p, 3, family="torsional")[-1]
+    m = ph.modes_at(p, f, family="torsional")
+    assert len(m) >= 4
+    b, cs = p.outer_radius, p.c_s
+    ce = m.energy_velocity
+    np.testing.assert_allclose(ce, m.group_velocity, rtol=1e-10, atol=1e-10 * cs)
+    for i in range(len(m)):
+        s = m.mode_shape(i)
+        assert s.r[0] == p.inner_radius and s.r[-1] == b
+        assert s.traction_residual <= 1e-12
+        assert np.max(np.abs(s.u_theta)) == pytest.approx(1.0) and not s.u_r.any() and not s.u_z.any()
+        if m.mode[i] == 1:
+            np.testing.assert_allclose(s.u_theta, s.r / b, rtol=1e-14)
+            continue
+        beta2 = (2 * np.pi * f / cs) ** 2 - m.wavenumber[i] ** 2
+        h = 1e-4 * (b - p.inner_radius)
+        r = np.linspace(p.inner_radius + 10 * h, b - 10 * h, 7)
+        # one call, so one normalisation for the whole stencil
+        vm, v0, vp = m.mode_shape(i, np.concatenate([r - h, r, r + h])).u_theta.reshape(3, -1)
+        res = (vp - 2 * v0 + vm) / h ** 2 + (vp - vm) / (2 * h * r) - v0 / r ** 2 + beta2 * v0
+        assert np.max(np.abs(res)) <= 1e-5 * beta2
+        x = m.wavenumber[i] * b
+        w = 2 * np.pi * f * b / cs
+        assert torsional_energy_velocity_dimensionless(x, w, eta)[1] == pytest.approx(1.0, abs=1e-10)
