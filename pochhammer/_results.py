@@ -110,7 +110,10 @@ class ModeSet:
         inner = getattr(rod, "inner_radius", 0.0)
         rr = np.linspace(inner, a, 201) if r is None else as_float_array("r", r, minimum=0.0)
         if np.any(rr > a * (1 + 1e-12)) or np.any(rr < inner * (1 - 1e-12)):
-            raise ValueError(f"r holds values outside the section ({inner!r} to {a!r} m)")
+            bad = float(rr[(rr > a * (1 + 1e-12)) | (rr < inner * (1 - 1e-12))][0])
+            where = (f"the pipe's wall ({inner!r} to {a!r} m)" if inner > 0
+                     else f"the rod (radius {a!r} m)")
+            raise ValueError(f"r holds {bad!r} m, outside {where}")
         if inner > 0:  # a pipe's T(0,n): u_theta only, in closed form
             from ._pipe import torsional_shape_dimensionless
 

@@ -73,7 +73,7 @@ def test_other_families_of_a_pipe_are_refused_clearly():
     for fam, order in [("longitudinal", 0), ("flexural", 1)]:
         with pytest.raises(ValueError, match="not available for a Pipe"):
             ph.dispersion(p, [1e3], family=fam, order=order)
-    with pytest.raises(ValueError, match="outside the section"):
+    with pytest.raises(ValueError, match="outside the pipe's wall"):
         ph.modes_at(p, 1e5, family="torsional").mode_shape(0, r=[0.0])
 
 
