@@ -45,19 +45,25 @@ LOADS = {"longitudinal": ("uniform", "axis", "rim"), "torsional": ("uniform", "r
          "flexural": ("uniform",)}
 
 
-def load_rule(family: str, load, points: int):
-    """(nodes, weights): int_0^1 g(r) q(r) r dr ~ sum weights g(nodes) for the load's
+def load_rule(family: str, load, points: int, eta: float = 0.0):
+    """(nodes, weights): int_eta^1 g(r) q(r) r dr ~ sum weights g(nodes) for the load's
     weight q normalised per unit force (or torque), on ``points`` Gauss-Legendre nodes
-    for a distributed load; a point rule for "axis" and "rim".
+    across the section (r in outer radii; eta = inner / outer radius, 0 for a rod) for a
+    distributed load; a point rule for "axis" and "rim" (the outer surface).
 
-    ``load`` is a name from :data:`LOADS` or a callable q(r) (r in rod radii, an array),
-    normalised here. For the torsional family the weight returned already includes the
-    2 pi of the torque's normalisation, so that the load integral is sum weights V.
+    ``load`` is a name from :data:`LOADS` or a callable q(r) (r in outer radii, an
+    array), normalised here. For the torsional family the weight returned already
+    includes the 2 pi of the torque's normalisation, so that the load integral is
+    sum weights V.
     """
-    r, wt = _gauss01(points)
-    if not callable(load) and load not in LOADS[family]:
-        raise ValueError(f"load={load!r} must be one of {', '.join(map(repr, LOADS[family]))} for the "
-                         f"{family} family, or a callable q(r) (r in rod radii)")
+    r01, wt01 = _gauss01(points)
+    r = eta + (1.0 - eta) * r01
+    wt = (1.0 - eta) * wt01
+    names = tuple(n for n in LOADS[family] if not (eta > 0 and n == "axis"))
+    if not callable(load) and load not in names:
+        raise ValueError(f"load={load!r} must be one of {', '.join(map(repr, names))} for the "
+                         f"{family} family{' of a pipe' if eta > 0 else ''}, or a callable q(r) "
+                         "(r in outer radii)")
     if callable(load):
         q = np.asarray(load(r), dtype=float)
         if q.shape != r.shape or not np.all(np.isfinite(q)):
@@ -76,10 +82,11 @@ def load_rule(family: str, load, points: int):
         return np.array([0.0]), np.array([0.5])
     if load == "rim":
         return np.array([1.0]), np.array([1.0 if family == "torsional" else 0.5])
-    # "uniform": q = 1 for a force; for a torque the linear (Saint-Venant) shear h = 2 r / pi
+    # "uniform": q = const for a force; for a torque the linear (Saint-Venant) shear
+    # h = c r with 2 pi int h r^2 dr = 1 over the section: c = 2 / (pi (1 - eta^4))
     if family == "torsional":
-        return r, 2 * math.pi * wt * (2 / math.pi) * r * r
-    return r, wt * r
+        return r, 2 * math.pi * wt * (2 / (math.pi * (1 - eta ** 4))) * r * r
+    return r, wt * r / (1 - eta * eta)
 
 
 @lru_cache(maxsize=64)
@@ -181,8 +188,9 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
 
     Parameters
     ----------
-    rod : Rod
-        A solid rod.
+    rod : Rod or Pipe
+        A solid rod; or a pipe, for its torsional family (a torque's linear shear across
+        the wall, or a ring at the outer surface).
     frequencies : array_like
         Hz, > 0, increasing (as for :func:`pochhammer.dispersion`); empty: only the
         parameters are checked.
@@ -220,18 +228,24 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
     from ._tracer import TracerError
     from .checks import require_finite
 
-    if not isinstance(rod, Rod):
-        raise ValueError(f"rod={rod!r} must be a pochhammer.Rod (mode shapes of a Pipe are not "
+    from ._pipe import Pipe
+
+    pipe = isinstance(rod, Pipe)
+    if not (isinstance(rod, Rod) or (pipe and family == "torsional")):
+        raise ValueError(f"rod={rod!r} must be a pochhammer.Rod, or a pochhammer.Pipe for the "
+                         "torsional family (the mode shapes of a pipe's other families are not "
                          "available yet)")
     family, order = _check_load_family(family, order)
     a, cs, mu = rod.radius, rod.c_s, rod.shear_modulus
+    eta = rod.radius_ratio if pipe else 0.0
     r0 = a if radius is None else require_finite("radius", radius)
-    if not 0 <= r0 <= a * (1 + 1e-12):
-        raise ValueError(f"radius={radius!r} m must lie in [0, {a!r}] (the rod's radius)")
+    if not eta * a * (1 - 1e-12) <= r0 <= a * (1 + 1e-12):
+        raise ValueError(f"radius={radius!r} m must lie in [{eta * a!r}, {a!r}] (across the "
+                         f"{'wall' if pipe else 'rod'})")
     angle = require_finite("angle", angle)
     if not isinstance(end, (bool, np.bool_)):
         raise ValueError(f"end={end!r} must be True or False")
-    nodes, weights = load_rule(family, load, 64)
+    nodes, weights = load_rule(family, load, 64, eta)
     if np.size(frequencies) == 0:  # nothing to trace: the parameters are checked, that is all
         return Excitation(np.zeros(0), np.zeros(0, dtype=int), (), np.zeros(0), np.zeros(0),
                           np.zeros((0, 3), dtype=complex), family, order, bool(end))
@@ -250,9 +264,12 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
         for i in range(b.frequency.size):
             k, cg, f = float(b.wavenumber[i]), float(b.group_velocity[i]), float(b.frequency[i])
             om = 2 * math.pi * f
-            L, ip, U, V, W = excitation_dimensionless(family, order, k * a, om * a / cs,
-                                                      rod.speed_ratio_squared, nodes, weights,
-                                                      [r0 / a])
+            if pipe:
+                L, ip, U, V, W = _pipe_torsional(k * a, om * a / cs, eta, nodes, weights, r0 / a)
+            else:
+                L, ip, U, V, W = excitation_dimensionless(family, order, k * a, om * a / cs,
+                                                          rod.speed_ratio_squared, nodes, weights,
+                                                          [r0 / a])
             s = 1.0 if ip > 0 else -1.0
             if s * cg < 0 and abs(cg) > 1e-6 * cs:
                 raise TracerError(f"{b.label} at {f!r} Hz: the power flux and the group velocity "
@@ -274,6 +291,23 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
                       tuple(r[2] for r in rows), np.array([r[3] for r in rows], dtype=float),
                       np.array([r[4] for r in rows], dtype=float),
                       np.array([r[5] for r in rows], dtype=complex).reshape(-1, 3), family, order, bool(end))
+
+
+def _pipe_torsional(x, w, eta, nodes, weights, rho0):
+    """excitation_dimensionless for a pipe's T(0,n), from its closed-form shape, with the
+    power integral by Gauss-Legendre quadrature across the wall."""
+    from ._pipe import torsional_shape_dimensionless
+
+    n = int(40 + 2 * (x + w))
+    rq01, wt01 = _gauss01(n)
+    rq = eta + (1 - eta) * rq01
+    wq = (1 - eta) * wt01 * rq
+    r = np.concatenate([rq, np.asarray(nodes, dtype=float), [rho0]])
+    V, _, s_tz = torsional_shape_dimensionless(x, w, eta, r)
+    power = float(np.sum(wq * V[:n] * s_tz[:n]))
+    load = float(np.sum(np.asarray(weights) * V[n:-1]))
+    zero = np.zeros(1)
+    return load, power, zero, V[-1:], zero
 
 
 def _check_load_family(family, order):

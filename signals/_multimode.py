@@ -24,7 +24,7 @@ from ._analysis import fast_fft_length
 from ._propagate import MAX_DROPPED_ENERGY, MAX_LOST_ENERGY, _one_sided_energy
 
 __all__ = ["multimode_response", "MultiModeResponse", "QUANTITIES", "COMPONENTS", "DELAY_TAPER",
-           "NEAR_CUTOFF_KZ"]
+           "NEAR_CUTOFF_KZ", "MAX_ROOTS"]
 
 #: What the sensor reads: particle velocity (m/s) or axial strain (what a surface gauge reads).
 QUANTITIES = ("velocity", "strain")
@@ -34,6 +34,10 @@ COMPONENTS = ("axial", "radial", "tangential")
 #: just below the cutoff still reaches the sensor (exp(-|k| z) > 1e-6), which a sum of
 #: propagating modes leaves out; such lines' share is reported (``near_cutoff_energy``).
 NEAR_CUTOFF_KZ = math.log(1e6)
+#: The most (line, mode) roots a call may weight before it is refused: a load whose
+#: spectrum reaches far up (a record cut off mid-pulse, say) would otherwise send the
+#: tracer through tens of thousands of lines and hundreds of modes.
+MAX_ROOTS = 200_000
 #: Lines whose group delay z / |c_g| lies between max_delay and (1 + DELAY_TAPER)
 #: max_delay are faded out with a cosine, those beyond it left out: a hard cut would ring.
 DELAY_TAPER = 0.25
@@ -176,8 +180,9 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
         along theta = 0) or torque, N m (torsional). It should start at rest.
     dt : float
         Sampling interval, s.
-    rod : pochhammer.Rod
-        A solid rod (the mode shapes of pipes are not available yet).
+    rod : pochhammer.Rod or pochhammer.Pipe
+        A solid rod; or a pipe for the torsional family (the mode shapes of a pipe's
+        other families are not available yet).
     distance : float
         z, m, from the loaded section to the sensor (> 0). Only propagating modes are
         summed: the result is the signal where the evanescent ones have died out (a few
@@ -196,7 +201,8 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
     component : {"axial", "radial", "tangential"}, optional
         The velocity component (default: axial; tangential for the torsional family).
     radius : float, optional
-        The sensor's distance from the axis, m (default: the surface, where gauges sit).
+        The sensor's distance from the axis, m (default: the outer surface, where gauges
+        sit).
     angle : float
         rad from the lateral load's direction (flexural only; the fields go as cos or
         sin of it).
@@ -283,6 +289,17 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
     tail = np.cumsum(energy[::-1])[::-1] / total_energy  # tail[j]: share at lines >= j
     j_hi = int(np.flatnonzero(tail > max_dropped_energy)[-1])
     dropped = float(tail[j_hi + 1]) if j_hi + 1 < f.size else 0.0
+    # the modes below f_hi: about Omega (1 + c_s/c_p) / (pi (1 - eta)) per family (the
+    # through-thickness resonances), an upper estimate of the roots per line
+    eta = getattr(rod, "radius_ratio", 0.0)
+    omega_hi = 2 * math.pi * f[j_hi] * rod.radius / rod.c_s
+    roots = j_hi * (2 + 2 * omega_hi / (math.pi * (1 - eta)))
+    if roots > MAX_ROOTS:
+        raise ValueError(f"the load's spectrum holds energy up to {f[j_hi]:.4g} Hz (all but "
+                         f"max_dropped_energy={max_dropped_energy:g} of it): about {roots:.3g} "
+                         f"(line, mode) roots to weight, more than MAX_ROOTS = {MAX_ROOTS}; low-pass "
+                         "the load, let it start and end at rest inside the record, or raise "
+                         "max_dropped_energy")
     factor = 2.0 if end else 1.0
     Y: dict = {}
     sensor_energy: dict = {}
@@ -363,7 +380,7 @@ def _static_line(rod, family, quantity, component, r0):
             return "L(0,1)", -1.0 / (2 * rod.youngs_modulus * A), rod.c_bar
         return "L(0,1)", (1.0 / (2 * rod.density * rod.c_bar * A) if component == "axial" else 0.0), rod.c_bar
     if family == "torsional":
-        J = 0.5 * math.pi * rod.radius ** 4
+        J = 0.5 * math.pi * (rod.radius ** 4 - getattr(rod, "inner_radius", 0.0) ** 4)  # a pipe's too
         return "T(0,1)", r0 / (2 * rod.density * rod.c_s * J), rod.c_s
     return None
 

@@ -55,6 +55,27 @@ def test_a_linear_torque_sends_exactly_the_saint_venant_twist_at_every_frequency
         sg.multimode_response(M, dt=dt, rod=ROD, distance=z, family="torsional", load="rim")
 
 
+@pytest.mark.parametrize("eta", [0.3, 0.8])
+def test_a_pipe_under_a_linear_torque_twists_as_saint_venant_says(eta):
+    """The pipe's T(0,1) (V = r) is again the exact response to the linear shear of a
+    torque, orthogonal to every T(0,n >= 2): v_theta = b M(t - z/c_s) / (rho c_s J) with
+    J = pi (b^4 - a^4) / 2, with a band across T(0,2)'s cutoff."""
+    b = 0.02
+    pipe = ph.Pipe(inner_radius=eta * b, outer_radius=b, density=ROD.density,
+                   youngs_modulus=ROD.youngs_modulus, poisson_ratio=ROD.poisson_ratio)
+    fc2 = ph.cutoff_frequencies(pipe, 1, family="torsional")[0]
+    dt, n, z = 1e-8, 20000, 0.05
+    t, M, g = _gauss(fc2, dt, n)
+    r = sg.multimode_response(M, dt=dt, rod=pipe, distance=z, family="torsional",
+                              max_dropped_energy=1e-16)
+    J = 0.5 * math.pi * (b ** 4 - (eta * b) ** 4)
+    exact = b * g(t - z / pipe.c_s) / (pipe.density * pipe.c_s * J)
+    peak = np.max(np.abs(exact))
+    assert "T(0,2)" in r.modes
+    assert np.max(np.abs(r.total - exact)) <= 1e-7 * peak
+    assert np.max(np.abs(r.modes["T(0,2)"])) <= 1e-9 * peak
+
+
 def test_leaving_out_the_top_of_the_band_costs_about_the_root_of_its_energy():
     """The default max_dropped_energy (1e-6) on a Hann burst, whose spectrum falls as
     f^-3: the error against the exact twist is about sqrt(dropped_energy) of the peak, as
@@ -219,6 +240,18 @@ def test_the_result_exports_itself(tmp_path):
     assert d["ok"] is True and d["unit"] == "m/s" and d["total"] == r.total.tolist()
 
 
+def test_a_load_that_reaches_far_up_the_spectrum_is_refused_before_the_work():
+    """A Gaussian pulse cut off by the record's end mid-pulse has a spectrum that falls
+    slowly: it would take hundreds of thousands of (line, mode) roots. Refused at once."""
+    b = 0.02
+    pipe = ph.Pipe(inner_radius=0.3 * b, outer_radius=b, density=ROD.density,
+                   youngs_modulus=ROD.youngs_modulus, poisson_ratio=ROD.poisson_ratio)
+    fc2 = ph.cutoff_frequencies(pipe, 1, family="torsional")[0]
+    _, M, _ = _gauss(fc2, 1e-8, 8000)  # the record ends before the pulse does
+    with pytest.raises(ValueError, match="MAX_ROOTS"):
+        sg.multimode_response(M, dt=1e-8, rod=pipe, distance=0.05, family="torsional")
+
+
 @pytest.mark.parametrize("kw, match", [
     (dict(distance=0.0), "distance"),
     (dict(family="flexural", order=2), "order"),
@@ -229,6 +262,8 @@ def test_the_result_exports_itself(tmp_path):
     (dict(load="sideways"), "load"),
     (dict(rod=ph.Pipe(inner_radius=0.004, outer_radius=0.005, density=7850, youngs_modulus=2e11,
                       poisson_ratio=0.3)), "Pipe"),
+    (dict(rod=ph.Pipe(inner_radius=0.004, outer_radius=0.005, density=7850, youngs_modulus=2e11,
+                      poisson_ratio=0.3), family="torsional", radius=0.001), "radius"),
 ])
 def test_bad_parameters_are_refused_by_name(kw, match):
     args = dict(dt=5e-8, rod=ROD, distance=0.1)
