@@ -175,6 +175,17 @@ class Excitation:
     def __len__(self) -> int:
         return int(self.frequency.size)
 
+    def to_dict(self) -> dict:
+        """Plain-Python form (JSON-ready): one entry per root, the complex displacement
+        as real and imaginary parts."""
+        d = self.displacement
+        return dict(family=self.family, order=self.order, end=self.end,
+                    frequency_hz=self.frequency.tolist(), mode=self.mode.tolist(),
+                    label=list(self.label), wavenumber_rad_m=self.wavenumber.tolist(),
+                    group_velocity_m_s=self.group_velocity.tolist(),
+                    displacement_real_m_per_n=d.real.tolist(),
+                    displacement_imag_m_per_n=d.imag.tolist())
+
 
 def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0, load="uniform",
                radius: float | None = None, angle: float = 0.0, end: bool = True,

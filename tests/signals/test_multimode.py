@@ -150,6 +150,8 @@ def test_the_excitability_matches_an_independent_collocation_solve(f, count):
         assert abs(ex.displacement[i, 2] - u_z) <= 1e-7 * abs(u_z), (ex.label[i], ex.displacement[i, 2], u_z)
     if f == 375e3:
         assert sorted(ex.label) == ["L(0,1)", "L(0,2)", "L(0,2)"] and (ex.wavenumber < 0).sum() == 1
+    d = __import__("json").loads(__import__("json").dumps(ex.to_dict()))
+    assert d["label"] == list(ex.label) and d["displacement_imag_m_per_n"] == ex.displacement.imag.tolist()
 
 
 def test_a_burst_across_the_second_mode_onset_shows_its_packet_where_theory_says():
