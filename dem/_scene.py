@@ -278,6 +278,14 @@ class Scene:
         return all(isinstance(e, OverlapRemoval) for e in self.effects)
 
     @property
+    def is_nearest_chain(self) -> bool:
+        """Contact c joins particles c and c + 1, for every c: a chain of nearest
+        neighbours (tridiagonal stiffness; the fused chain kernel serves it)."""
+        pi, pj = self.pairs[:, 0], self.pairs[:, 1]
+        return (pi.size == self.particles.count - 1 and np.array_equal(pi, np.arange(pi.size))
+                and np.array_equal(pj, pi + 1))
+
+    @property
     def kernel_name(self) -> str:
         return "axial-linear" if self.is_linear else "planar-general"
 

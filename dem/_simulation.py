@@ -131,9 +131,7 @@ def _run(scene: Scene, fext, exc_p, exc_dir, dt: float, steps: int, every: int):
     t0 = time.perf_counter()
     if kernel == "axial-linear":
         offset = scene.stiffness * off0
-        chain = pi.size == p.count - 1 and np.array_equal(pi, np.arange(p.count - 1))
-        if chain and np.array_equal(pj, pi + 1):
-            # a chain of nearest neighbours: the fused kernel, same arithmetic, no scatter
+        if scene.is_nearest_chain:  # the fused kernel: same arithmetic, no scatter
             status = K.axial_chain(1.0 / p.masses, np.ascontiguousarray(scene.stiffness), offset,
                                    exc_p, fext, dt, steps, every, sp, sq, out)
         else:

@@ -74,8 +74,7 @@ def omega_max(scene: Scene) -> float:
     Gershgorin bound (rigorous, a little conservative) from the sparse matrix, so the memory
     stays linear in the number of contacts."""
     p = scene.particles
-    nn = (scene.pairs.shape[0] == p.count - 1 and np.all(scene.pairs[:, 1] - scene.pairs[:, 0] == 1))
-    if scene.effect(ShearSpring) is None and nn:
+    if scene.effect(ShearSpring) is None and scene.is_nearest_chain:
         kn = scene.stiffness
         s = 1.0 / np.sqrt(p.masses)
         diag = np.zeros(p.count)
