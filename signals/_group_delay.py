@@ -21,7 +21,7 @@ from pochhammer.checks import require_positive
 
 from ._analysis import fast_fft_length
 from ._bursts import BAND_LEVEL, DEFAULT_CYCLES, burst_band
-from ._velocity import check_record
+from ._velocity import _subsample_peak, check_record
 
 __all__ = ["BandVelocity", "group_delay_velocity", "ridge_velocity", "GATE_TAPER",
            "MAX_AMPLITUDE_MISMATCH"]
@@ -156,9 +156,6 @@ def ridge_velocity(t, x, travel_length: float, *, speed_range, frequency: float,
         if i in (sel[0], sel[-1]) or i == 0 or i == row.size - 1:
             return BandVelocity(math.nan, np.array([]), np.array([]), False,
                                 "the ridge has no maximum inside a packet's gate")
-        y0, y1, y2 = np.log(row[i - 1:i + 2])
-        den = y0 - 2 * y1 + y2
-        shift = 0.5 * (y0 - y2) / den if den < 0 else 0.0
-        peaks.append(t[i] + shift * dt)
+        peaks.append(_subsample_peak(t, row, i))
     v = 2 * L / (peaks[1] - peaks[0])
     return BandVelocity(float(v), np.array([f0]), np.array([v]), bool(v > 0), "")

@@ -48,8 +48,6 @@ class Record:
         t = np.asarray(as_real_array("times", self.times), dtype=float)
         if t.ndim != 1 or t.size < 2:
             raise ValueError(f"times must be one-dimensional with at least 2 samples; got shape {t.shape}")
-        if not np.all(np.isfinite(t)):
-            raise ValueError("times holds a value that is not finite")
         d = np.diff(t)
         step = (t[-1] - t[0]) / (t.size - 1)
         if not step > 0 or np.max(np.abs(d - step)) > UNIFORM_RTOL * step:
