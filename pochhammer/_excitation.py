@@ -32,11 +32,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
-from ._shapes import _at_root, _combine, _stresses
+from ._shapes import _at_root, _combine, _stresses, gauss01, section_quadrature
 
 __all__ = ["LOADS", "load_rule", "excitation_dimensionless", "excitation", "Excitation"]
 
@@ -56,7 +55,7 @@ def load_rule(family: str, load, points: int, eta: float = 0.0):
     includes the 2 pi of the torque's normalisation, so that the load integral is
     sum weights V.
     """
-    r01, wt01 = _gauss01(points)
+    r01, wt01 = gauss01(points)
     r = eta + (1.0 - eta) * r01
     wt = (1.0 - eta) * wt01
     names = tuple(n for n in LOADS[family] if not (eta > 0 and n == "axis"))
@@ -89,17 +88,6 @@ def load_rule(family: str, load, points: int, eta: float = 0.0):
     return r, wt * r / (1 - eta * eta)
 
 
-@lru_cache(maxsize=64)
-def _gauss01(n: int):
-    """Gauss-Legendre nodes and weights on [0, 1] (read-only; computing them cost more
-    than the fields they integrate)."""
-    t, wt = np.polynomial.legendre.leggauss(n)
-    r, w = 0.5 * (t + 1.0), 0.5 * wt
-    r.setflags(write=False)
-    w.setflags(write=False)
-    return r, w
-
-
 def excitation_dimensionless(family, m, x, w, ratio, nodes, weights, probe):
     """For one propagating root: (load integral L, power integral I_P, U, V, W at probe).
 
@@ -109,9 +97,8 @@ def excitation_dimensionless(family, m, x, w, ratio, nodes, weights, probe):
     rounding with 40 + 2 (x + w) nodes (the fields are entire in r). Both on the same
     (arbitrary) scale of the null vector.
     """
-    n = int(40 + 2 * (x + w))
-    rq, wt = _gauss01(n)
-    wq = wt * rq
+    rq, wq = section_quadrature(x, w)
+    n = rq.size
     r = np.concatenate([rq, np.asarray(nodes, dtype=float), np.asarray(probe, dtype=float).ravel()])
     out = _at_root(_integrals, family, m, x, w, ratio, r, wq, np.asarray(weights, dtype=float), n,
                    len(nodes))
@@ -264,39 +251,39 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
     theta = 2 * math.pi if order == 0 else math.pi
     cm, sm = math.cos(order * angle), math.sin(order * angle)
     factor = 2.0 if end else 1.0
-    rows = []
-    bar = Progress(sum(b.frequency.size for b in curves.branches), "excitation", enabled=progress)
-    for b in curves.branches:
+    for b in curves.branches:  # every root trusted before any is used
         bad = ~np.asarray(b.converged, dtype=bool)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             raise TracerError(f"{b.label} at {b.frequency[i]!r} Hz did not converge: its excitation "
                               "cannot be trusted")
-        for i in range(b.frequency.size):
-            k, cg, f = float(b.wavenumber[i]), float(b.group_velocity[i]), float(b.frequency[i])
-            om = 2 * math.pi * f
-            if pipe:
-                L, ip, U, V, W = _pipe_torsional(k * a, om * a / cs, eta, nodes, weights, r0 / a)
-            else:
-                L, ip, U, V, W = excitation_dimensionless(family, order, k * a, om * a / cs,
-                                                          rod.speed_ratio_squared, nodes, weights,
-                                                          [r0 / a])
-            s = 1.0 if ip > 0 else -1.0
-            if s * cg < 0 and abs(cg) > 1e-6 * cs:
-                raise TracerError(f"{b.label} at {f!r} Hz: the power flux and the group velocity "
-                                  f"({cg!r} m/s) disagree in sign")
-            power = 0.5 * om * mu * a * theta * abs(ip)  # W per (m of amplitude)^2
-            # the load's work on the launched wave (its mirror if backward: u_z -> -u_z)
-            work = {"longitudinal": 2 * om * s * L, "flexural": 1j * om * L,
-                    "torsional": 1j * om * L / a}[family]
-            alpha = factor * work / (4 * power)
-            if family == "torsional":
-                u = (0.0, alpha * V[0], 0.0)
-            else:
-                u = (alpha * U[0] * cm, alpha * V[0] * sm, alpha * s * 1j * W[0] * cm)
-            rows.append((f, b.mode, b.label, s * k, abs(cg), u))
-            bar.advance()
-    bar.__exit__(None, None, None)
+    rows = []
+    with Progress(sum(b.frequency.size for b in curves.branches), "excitation", enabled=progress) as bar:
+        for b in curves.branches:
+            for i in range(b.frequency.size):
+                k, cg, f = float(b.wavenumber[i]), float(b.group_velocity[i]), float(b.frequency[i])
+                om = 2 * math.pi * f
+                if pipe:
+                    L, ip, U, V, W = _pipe_torsional(k * a, om * a / cs, eta, nodes, weights, r0 / a)
+                else:
+                    L, ip, U, V, W = excitation_dimensionless(family, order, k * a, om * a / cs,
+                                                              rod.speed_ratio_squared, nodes, weights,
+                                                              [r0 / a])
+                s = 1.0 if ip > 0 else -1.0
+                if s * cg < 0 and abs(cg) > 1e-6 * cs:
+                    raise TracerError(f"{b.label} at {f!r} Hz: the power flux and the group velocity "
+                                      f"({cg!r} m/s) disagree in sign")
+                power = 0.5 * om * mu * a * theta * abs(ip)  # W per (m of amplitude)^2
+                # the load's work on the launched wave (its mirror if backward: u_z -> -u_z)
+                work = {"longitudinal": 2 * om * s * L, "flexural": 1j * om * L,
+                        "torsional": 1j * om * L / a}[family]
+                alpha = factor * work / (4 * power)
+                if family == "torsional":
+                    u = (0.0, alpha * V[0], 0.0)
+                else:
+                    u = (alpha * U[0] * cm, alpha * V[0] * sm, alpha * s * 1j * W[0] * cm)
+                rows.append((f, b.mode, b.label, s * k, abs(cg), u))
+                bar.advance()
     rows.sort(key=lambda row: (row[0], row[1]))
     return Excitation(np.array([r[0] for r in rows], dtype=float), np.array([r[1] for r in rows], dtype=int),
                       tuple(r[2] for r in rows), np.array([r[3] for r in rows], dtype=float),
@@ -309,10 +296,8 @@ def _pipe_torsional(x, w, eta, nodes, weights, rho0):
     power integral by Gauss-Legendre quadrature across the wall."""
     from ._pipe import torsional_shape_dimensionless
 
-    n = int(40 + 2 * (x + w))
-    rq01, wt01 = _gauss01(n)
-    rq = eta + (1 - eta) * rq01
-    wq = (1 - eta) * wt01 * rq
+    rq, wq = section_quadrature(x, w, eta)
+    n = rq.size
     r = np.concatenate([rq, np.asarray(nodes, dtype=float), [rho0]])
     V, _, s_tz = torsional_shape_dimensionless(x, w, eta, r)
     power = float(np.sum(wq * V[:n] * s_tz[:n]))

@@ -158,10 +158,9 @@ def torsional_shape_dimensionless(x: float, w: float, eta: float, r):
 def torsional_energy_velocity_dimensionless(x: float, w: float, eta: float, points: int | None = None):
     """c_e / c_s = P / (T + V) of a pipe's T(0,n) by Gauss-Legendre quadrature over the
     wall, and T / V (kinetic over potential energy; 1 for a propagating mode)."""
-    n = int(points if points is not None else 40 + 2 * (x + w))
-    t, wt = np.polynomial.legendre.leggauss(n)
-    r = eta + 0.5 * (1 - eta) * (t + 1)
-    wt = 0.5 * (1 - eta) * wt * r  # r dr
+    from ._shapes import section_quadrature
+
+    r, wt = section_quadrature(x, w, eta, points)
     V, s_rt, s_tz = torsional_shape_dimensionless(x, w, eta, r)
     power = 0.5 * w * np.sum(wt * V * s_tz)
     kinetic = 0.25 * w * w * np.sum(wt * V * V)

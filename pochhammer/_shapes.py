@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -252,16 +253,32 @@ def _shape(family, m, x, w, ratio, lam, r):
             trac / smax if smax else 0.0)
 
 
-def energy_velocity_dimensionless(family, m, x, w, ratio, *, points: int | None = None):
-    """c_e / c_s = P / (T + V) by Gauss-Legendre quadrature, and T / V.
-
-    ``points`` defaults to 40 + 2 (x + w): the fields are entire in r with at most about
-    (x + w) / pi oscillations, so this is exact to rounding.
-    """
-    n = int(points if points is not None else 40 + 2 * (x + w))
+@lru_cache(maxsize=64)
+def gauss01(n: int):
+    """Gauss-Legendre nodes and weights on [0, 1] (read-only; computing them cost more
+    than the fields they integrate)."""
     t, wt = np.polynomial.legendre.leggauss(n)
-    r = 0.5 * (t + 1.0)
-    wt = 0.5 * wt * r  # the area element r dr
+    r, w = 0.5 * (t + 1.0), 0.5 * wt
+    r.setflags(write=False)
+    w.setflags(write=False)
+    return r, w
+
+
+def section_quadrature(x, w, eta: float = 0.0, points: int | None = None):
+    """Nodes r (in outer radii) across the section [eta, 1] and weights of r dr, for the
+    integrals of a mode's fields at a root (x, w): ``points`` defaults to 40 + 2 (x + w),
+    since the fields are entire in r with at most about (x + w) / pi oscillations, so
+    Gauss-Legendre is exact to rounding."""
+    n = int(points if points is not None else 40 + 2 * (x + w))
+    r01, wt01 = gauss01(n)
+    r = eta + (1.0 - eta) * r01
+    return r, (1.0 - eta) * wt01 * r
+
+
+def energy_velocity_dimensionless(family, m, x, w, ratio, *, points: int | None = None):
+    """c_e / c_s = P / (T + V) by Gauss-Legendre quadrature (:func:`section_quadrature`),
+    and T / V."""
+    r, wt = section_quadrature(x, w, points=points)
     ce, tv = _at_root(_energies, family, m, x, w, ratio, r, wt)
     return float(ce), float(tv)
 
