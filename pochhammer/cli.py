@@ -393,7 +393,7 @@ def _cmd_design(args) -> int:
     from .study import run_design
     from .study.plots import design_landscape
     from .study.report import design_line
-    from .study.results import json_safe
+    from .study.results import json_safe, rod_dict
 
     for option in ("json", "plot"):
         _writable_file(f"--{option}", getattr(args, option))
@@ -420,11 +420,8 @@ def _cmd_design(args) -> int:
     if args.json:
         from dataclasses import asdict
 
-        rod = cfg.rod
         data = dict(design=asdict(design), points=[asdict(p) for p in points],
-                    frequencies_hz=list(cfg.frequencies), length_m=cfg.length,
-                    rod=dict(radius_m=rod.radius, density_kg_m3=rod.density,
-                             youngs_modulus_pa=rod.youngs_modulus, poisson_ratio=rod.poisson_ratio))
+                    frequencies_hz=list(cfg.frequencies), length_m=cfg.length, rod=rod_dict(cfg.rod))
         Path(args.json).write_text(json.dumps(json_safe(data), indent=1))
         print(f"wrote {args.json}")
     if args.plot:

@@ -35,6 +35,12 @@ class StudyError(RuntimeError):
     """The study cannot give the result asked for (e.g. no searched spacing could be measured)."""
 
 
+def rod_dict(rod) -> dict:
+    """The rod's material and radius as study.json and the design's JSON write them (SI)."""
+    return dict(radius_m=rod.radius, density_kg_m3=rod.density, youngs_modulus_pa=rod.youngs_modulus,
+                poisson_ratio=rod.poisson_ratio)
+
+
 def json_safe(obj):
     """Plain Python for JSON: tuples and arrays as lists, non-finite floats as None."""
     if isinstance(obj, (float, np.floating)):
@@ -343,11 +349,8 @@ class StudyResult:
     def to_dict(self) -> dict:
         """JSON-ready form (NaN and inf as None), the layout of ``study.json``."""
         cfg = self.config
-        rod = cfg.rod
         out = dict(
-            rod=dict(radius_m=rod.radius, density_kg_m3=rod.density,
-                     youngs_modulus_pa=rod.youngs_modulus, poisson_ratio=rod.poisson_ratio,
-                     length_m=cfg.length),
+            rod=dict(rod_dict(cfg.rod), length_m=cfg.length),
             dt_s=cfg.dt, duration_s=cfg.duration, cycles=cfg.cycles,
             frequencies_hz=list(cfg.frequencies),
             theory_group_velocity_m_s=list(self.theory_group_velocity_m_s),
