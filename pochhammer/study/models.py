@@ -204,11 +204,11 @@ def model_velocities(cfg: StudyConfig, spacing_over_radius: float, contact_stiff
     t = np.arange(sig.shape[1]) * cfg.dt
     travel = (n - 1) * g.spacing
     env = sg.envelope(sig, axis=-1)  # every signal's in one call
-    out = [measure(cfg, t, sig[k], travel, f, chain_window(cfg, g, contact_stiffness, f, interaction),
-                   env[k]) for k, f in enumerate(cfg.frequencies)]
+    windows = tuple(chain_window(cfg, g, contact_stiffness, f, interaction) for f in cfg.frequencies)
+    out = [measure(cfg, t, sig[k], travel, f, windows[k], env[k]) for k, f in enumerate(cfg.frequencies)]
     return ModelVelocities(tuple(r.velocity for r in out), tuple(r.reason for r in out), travel, n,
                            g.particle_density, sig if keep_signals else None,
-                           t if keep_signals else None)
+                           t if keep_signals else None, windows)
 
 
 #: The band extractors run beside the peak-to-peak one on every model's signals.

@@ -17,7 +17,6 @@ import threading
 
 import numpy as np
 
-import dem
 import pochhammer as ph
 import signals as sg
 
@@ -25,7 +24,7 @@ from ..progress import Progress
 from .config import StudyConfig
 from .design import design_search, design_work
 from .executors import make_executor
-from .models import (band_velocities, chain_window, model_interactions, model_properties,
+from .models import (band_velocities, model_interactions, model_properties,
                      model_velocities, reference_velocities, rod_window, scores, signal_frequencies,
                      theory_signals)
 from .plots import MODEL_PLOTS, render_plots
@@ -69,14 +68,12 @@ def _score(cfg, props, mv, theory_cg, k_of) -> ModelResult:
                 for k in range(len(cfg.frequencies)))
     rss, rss_m, n_m, rss_s, rss_s_m, n_s = scores(mv.velocities_m_s, theory_cg, ref_v,
                                                   signal_frequencies(cfg, k_of))
-    # the second extractor: the cross-spectrum group delay, unbiased against c_g
-    row = dem.row_geometry(cfg.rod, props.spacing_over_radius, length=cfg.length)
-    windows = [chain_window(cfg, row, props.contact_stiffness, f, props.interaction)
-               for f in cfg.frequencies]
-    gd_v, gd_flags = band_velocities(cfg, mv.times, mv.signals, mv.travel_length, windows)
+    # the second extractor, in the same windows: the cross-spectrum group delay, unbiased
+    # against c_g
+    gd_v, gd_flags = band_velocities(cfg, mv.times, mv.signals, mv.travel_length, mv.windows)
     rss_g, rss_g_m, n_g = scores(gd_v, theory_cg, theory_cg)[:3]
     # the third: the STFT ridge at the centre frequency (its own bias is the theory row's)
-    ri_v, ri_flags = band_velocities(cfg, mv.times, mv.signals, mv.travel_length, windows, "ridge")
+    ri_v, ri_flags = band_velocities(cfg, mv.times, mv.signals, mv.travel_length, mv.windows, "ridge")
     rss_r, rss_r_m, n_r = scores(ri_v, theory_cg, theory_cg)[:3]
     return ModelResult(props.spacing_over_radius, props.stiffness_source, props.contact_stiffness,
                        props.contact_modulus, props.youngs_modulus_dem, mv, rss, rss_m, n_m, pcc,
@@ -120,7 +117,7 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
     with Progress(_work_count(cfg), "reproduce", enabled=progress) as prog:
         try:
             pending = ex.map(_model_task, _tasks(cfg, theory_cg, k_of))  # a pool starts at once
-            # meanwhile, here: the theoretical row, by both extractors on the same signals
+            # meanwhile, here: the theoretical row, by every extractor on the same signals
             theory_x = theory_signals(cfg, cfg.length, k_of)
             theory_p2p, theory_flags = theory_velocities(cfg, k_of, prog, theory_x)
             rod_windows = [rod_window(cfg, f) for f in cfg.frequencies]

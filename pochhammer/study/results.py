@@ -73,6 +73,9 @@ class ModelVelocities:
         Far-end velocity, m/s, kept only when asked (for PCC and plots).
     times : ndarray (steps + 1,) or None
         Their time base, s.
+    windows : tuple
+        Each frequency's speed window (c_min, c_max), m/s, from the chain's dispersion
+        (:func:`pochhammer.study.chain_window`), or the reason there is none.
     """
 
     velocities_m_s: tuple
@@ -82,6 +85,7 @@ class ModelVelocities:
     particle_density: float
     signals: np.ndarray | None = field(default=None, repr=False)
     times: np.ndarray | None = field(default=None, repr=False)
+    windows: tuple = field(default=(), repr=False)
 
 
 @dataclass(frozen=True, eq=False)
