@@ -22,14 +22,14 @@ FAMILIES = ("longitudinal", "torsional", "flexural")
 
 
 def _check_rod(rod, family: str = "longitudinal"):
-    """A Rod, or a Pipe for the families traced for pipes so far (torsional)."""
+    """A Rod, or a Pipe for the families traced for pipes so far (torsional, longitudinal)."""
     from ._pipe import Pipe
 
     if isinstance(rod, Pipe):
-        if family != "torsional":
-            raise ValueError(f"family={family!r} is not available for a Pipe yet: its torsional "
-                             "modes T(0,n) are (family='torsional'); for the longitudinal and "
-                             "flexural modes of a pipe see pochhammer.bench.collocation")
+        if family == "flexural":
+            raise ValueError("family='flexural' is not available for a Pipe yet: its longitudinal "
+                             "L(0,n) and torsional T(0,n) modes are; for the flexural modes of a "
+                             "pipe see pochhammer.bench.collocation")
         return rod
     if not isinstance(rod, Rod):
         raise TypeError(f"rod={rod!r} must be a pochhammer.Rod or pochhammer.Pipe")
@@ -250,6 +250,9 @@ def cutoff_frequencies(rod: Rod, count: int, *, family: str = "longitudinal", or
 
     * L(0,n), n >= 2: ``J1(beta a) = 0`` ("shear") or
       ``2 J1(alpha a) - (c_p/c_s)^2 (alpha a) J0(alpha a) = 0`` ("dilatational");
+      of a pipe (inner radius a, outer b), ``J1(beta a) Y1(beta b) - J1(beta b) Y1(beta a)
+      = 0`` ("shear") or the 2x2 of the dilatational field's sigma_rr at both surfaces
+      ("dilatational", Gazis 1959);
     * T(0,n), n >= 2: ``J2(beta a) = 0`` ("shear");
     * F(m,n): ``J_m'(beta a) = 0`` ("axial shear") or the in-plane (plane-strain)
       vibrations of the disc ("plane strain").
@@ -269,7 +272,12 @@ def cutoff_frequencies(rod: Rod, count: int, *, family: str = "longitudinal", or
     r = rod.speed_ratio_squared
     w_lim = 4.0 * count + 8.0
     while True:
-        if family == "longitudinal":
+        if family == "longitudinal" and _eta(rod) > 0.0:
+            from ._pipe_longitudinal import pipe_cutoffs
+
+            w, why = pipe_cutoffs(r, _eta(rod), w_lim)
+            why = np.asarray(why, dtype=object)
+        elif family == "longitudinal":
             shear = special.jn_zeros(1, int(w_lim / math.pi) + 3)
             shear = shear[shear <= w_lim]
             w = cutoffs_dimensionless(r, w_lim)
@@ -352,7 +360,8 @@ def zgv_points(rod: Rod, *, fmax: float, family: str = "longitudinal", order: in
     rod = _check_rod(rod, family)
     fmax = require_positive("fmax", fmax)
     pts = [] if family == "torsional" else zgv_dimensionless(
-        rod.speed_ratio_squared, float(_dimensionless(rod, "fmax", fmax)), order=order)
+        rod.speed_ratio_squared, float(_dimensionless(rod, "fmax", fmax)), order=order,
+        eta=_eta(rod))
     mode = np.array([p[0] for p in pts], dtype=np.int64)
     k = np.array([p[1] for p in pts]) / rod.radius
     f = np.array([p[2] for p in pts]) * rod.c_s / (2 * math.pi * rod.radius)

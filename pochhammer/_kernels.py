@@ -23,6 +23,7 @@ import numpy as np
 from ._bessel_table import table_eval
 from ._determinant import combine, combine_nu0
 from ._flexural import combine_flexural
+from ._pipe_longitudinal import pipe_det
 
 STATUS_OK = 0
 STATUS_CAPACITY = 1       # more continuation steps were needed than storage allowed
@@ -35,6 +36,10 @@ FORM_NU0 = 1      # nu = 0: the plane-wave factor removed (_determinant.combine_
 #: table of g_m, g_{m+1}, g_{m+2} (one integer carries both, so every kernel keeps its
 #: signature).
 FORM_FLEXURAL = 16
+#: L(0,n) of a pipe (_pipe_longitudinal.pipe_det), with the pipe's own table (which
+#: carries its radius ratio).
+FORM_PIPE_L = 8
+FORM_PIPE_L_NU0 = 9  # the same at nu = 0, its plane-wave factor removed
 
 _combine = numba.njit(cache=True)(combine)
 _combine_nu0 = numba.njit(cache=True)(combine_nu0)
@@ -44,6 +49,8 @@ _combine_flexural = numba.njit(cache=True)(combine_flexural)
 @numba.njit(cache=True)
 def det3(x, w, r, form, tab):
     """Scaled determinant and partials (D, D_x, D_w) at one point."""
+    if form == FORM_PIPE_L or form == FORM_PIPE_L_NU0:
+        return pipe_det(x, w, r, tab, form == FORM_PIPE_L_NU0)
     X = x * x
     f0a, f1a, f2a, _ = table_eval(r * w * w - X, tab)
     f0b, f1b, f2b, _ = table_eval(w * w - X, tab)

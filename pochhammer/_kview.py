@@ -18,6 +18,7 @@ import numpy as np
 from . import _kernels as K
 from ._rod import poisson_ratio_of
 from ._torsional import torsional_zeros
+from ._pipe_longitudinal import pipe_root_noise
 from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NU_ZERO_TOL, RTOL, TracerError,
                       _f11_start, _f11_start_value, _form, _mp_w, _trace, mp_determinant)
 
@@ -49,9 +50,10 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
     else:
         if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
             r = 0.5
-        br, tab = _trace(r, w_max, rtol=rtol, order=order)
+        br, tab = _trace(r, w_max, rtol=rtol, order=order, eta=eta)
         cutoffs = br.cutoffs
-        form = _form(r, order)
+        form = _form(r, order, eta)
+        nu0 = form in (K.FORM_NU0, K.FORM_PIPE_L_NU0)
         W, S, C = K.values_at_x(x, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form,
                                 tab, NEWTON_TOL, MAX_ITER)
         apart = np.zeros(W.shape, dtype=bool)
@@ -59,20 +61,27 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
             apart[:, 0] = _f11_near_origin(r, x, W, S, C)
         at0 = x == 0.0
         if at0.any():  # the k = 0 values are the exact cutoffs (and the origin)
-            start = (br.cutoffs[1:] if form == K.FORM_NU0 else br.cutoffs)[:W.shape[1]]
+            start = (br.cutoffs[1:] if nu0 else br.cutoffs)[:W.shape[1]]
             W[at0, :start.size] = start
             S[at0, :start.size] = 0.0
-            if order == 0 and form != K.FORM_NU0:  # L(0,1) leaves the origin at c_0
+            if order == 0 and not nu0:  # L(0,1) leaves the origin at c_0
                 S[at0, 0] = math.sqrt(2.0 * (1.0 + poisson_ratio_of(r)))
             C[at0, :start.size] = True
-        if form == K.FORM_NU0:  # the exact plane-wave line w = sqrt(2) x
+        if nu0:  # the exact plane-wave line w = sqrt(2) x
             W = np.concatenate([math.sqrt(2.0) * x[:, None], W], axis=1)
             S = np.concatenate([np.full((x.size, 1), math.sqrt(2.0)), S], axis=1)
             C = np.concatenate([np.ones((x.size, 1), dtype=bool), C], axis=1)
             apart = np.concatenate([np.zeros((x.size, 1), dtype=bool), apart], axis=1)
         R = np.where(apart, 0.0, _residuals(r, form, tab, x, np.where(apart, np.nan, W)))
         C = C & ~(R > max(BACKWARD_TOL, rtol))
-        traced = W[:, 1:] if form == K.FORM_NU0 else W
+        if eta > 0.0:  # roots the double determinant cannot resolve to rtol: flagged
+            noisy = np.zeros(W.shape, dtype=bool)
+            q_, b_ = np.nonzero(np.isfinite(W) & ~apart & (x[:, None] > 0))
+            # its resolution in x at fixed w, as a relative error in w at fixed x
+            noisy[q_, b_] = pipe_root_noise(x[q_], W[q_, b_], r, tab, nu0) * np.abs(
+                S[q_, b_] * x[q_] / W[q_, b_]) > rtol
+            C = C & ~noisy
+        traced = W[:, 1:] if nu0 else W
         for q in range(x.size):  # one symmetry class: branches never cross for k > 0
             v = traced[q][np.isfinite(traced[q]) & (traced[q] <= w_max)]
             if x[q] > 0 and np.any(np.diff(v) <= 0):
@@ -104,12 +113,13 @@ def _residuals(r, form, tab, x, W):
     R = np.zeros_like(W)
     for q, b in zip(*np.nonzero(np.isfinite(W) & (x[:, None] > 0))):
         R[q, b] = K._backward_error(x[q], W[q, b], *K.det3(x[q], W[q, b], r, form, tab))
-    if form == K.FORM_NU0:
+    if form in (K.FORM_NU0, K.FORM_PIPE_L_NU0):
         R[:, 0] = 0.0  # the closed-form line
     return R
 
 
-def zgv_dimensionless(r: float, w_max: float, *, order: int = 0, dps: int = ZGV_DPS):
+def zgv_dimensionless(r: float, w_max: float, *, order: int = 0, dps: int = ZGV_DPS,
+                      eta: float = 0.0):
     """Every zero-group-velocity point with w <= w_max: (mode, x, w), ascending in w.
 
     Each is the root of D = dD/dx = 0 polished at ``dps`` digits from the tracer's
@@ -117,29 +127,29 @@ def zgv_dimensionless(r: float, w_max: float, *, order: int = 0, dps: int = ZGV_
     """
     if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
         r = 0.5
-    form = _form(r, order)
-    br, _ = _trace(r, w_max, rtol=RTOL, order=order)
+    form = _form(r, order, eta)
+    br, _ = _trace(r, w_max, rtol=RTOL, order=order, eta=eta)
     out = []
     for b in range(br.node_start.size - 1):
         sl = slice(br.node_start[b], br.node_start[b + 1])
         nx, nw, ns = br.nodes_x[sl], br.nodes_w[sl], br.nodes_s[sl]
         for i in np.flatnonzero((ns == 0.0) & (nx > 0.0)):
-            x, w = _polish_zgv(r, float(nx[i]), float(nw[i]), order, dps)
+            x, w = _polish_zgv(r, float(nx[i]), float(nw[i]), order, dps, eta)
             if w <= w_max:
                 # rank at this k: the branch index, plus the plane-wave line if it is below
-                mode = b + 1 + int(form == K.FORM_NU0 and math.sqrt(2.0) * x < w)
+                mode = b + 1 + int(form in (K.FORM_NU0, K.FORM_PIPE_L_NU0) and math.sqrt(2.0) * x < w)
                 out.append((mode, x, w))
     out.sort(key=lambda t: t[2])
     return out
 
 
-def _polish_zgv(r, x0, w0, order, dps):
+def _polish_zgv(r, x0, w0, order, dps, eta=0.0):
     ctx = mpmath.MPContext()
     ctx.dps = dps
     rm = ctx.mpf(r)
 
     def eqs(x, w):
-        D, Dx, Dw = mp_determinant(x, w, rm, ctx, order)
+        D, Dx, Dw = mp_determinant(x, w, rm, ctx, order, eta)
         return D, Dx
 
     try:

@@ -19,6 +19,7 @@ from . import _kernels as K
 from ._bessel_table import bessel_table
 from ._determinant import combine
 from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
+from ._pipe_longitudinal import mp_pipe_determinant, pipe_cutoffs, pipe_root_noise, pipe_table
 from ._results import spell_label
 from .progress import Progress
 from ._rod import poisson_ratio_of
@@ -123,13 +124,13 @@ def cutoffs_dimensionless(r: float, w_limit: float) -> np.ndarray:
     return np.sort(np.concatenate([fam_beta, _cutoff_family_alpha(r, w_limit)]))
 
 
-def _branch_estimate(r: float, w_max: float, order: int = 0) -> tuple:
+def _branch_estimate(r: float, w_max: float, order: int = 0, eta: float = 0.0) -> tuple:
     """(branches traced, initial samples per branch) for frequencies up to w_max: the
     cutoffs of both k = 0 families are about pi / 1 and pi / sqrt(r) apart in w (for
     F(m,n) the plane-strain factor holds two interlaced families, so one more pi). The
     sample count is the continuation's first storage size (``_trace``)."""
     w_inc = INCLUDE_FACTOR * w_max + 1.0
-    per_pi = 1.0 + math.sqrt(r) + (1.0 if order > 0 else 0.0)
+    per_pi = (1.0 + math.sqrt(r) + (1.0 if order > 0 else 0.0)) / (1.0 - eta)  # a pipe: per wall
     return int(w_inc * per_pi / math.pi) + 3 + order // 2, 4096 + int(200 * w_inc)
 
 
@@ -146,9 +147,12 @@ class _Branches:
     cutoffs: np.ndarray  # w at x = 0 of every traced branch (0 for L(0,1))
 
 
-def _form(r: float, order: int = 0) -> int:
+def _form(r: float, order: int = 0, eta: float = 0.0) -> int:
     """The kernel's determinant: F(m,n) for order m >= 1; for L(0,n), nu = 0 exactly
-    (r = 1/2) has an exact plane-wave factor that crosses every branch."""
+    (r = 1/2) has an exact plane-wave factor that crosses every branch; L(0,n) of a pipe
+    (radius ratio ``eta`` > 0) its own."""
+    if eta > 0.0:
+        return K.FORM_PIPE_L_NU0 if r == 0.5 else K.FORM_PIPE_L
     if order > 0:
         return K.FORM_FLEXURAL + order
     return K.FORM_NU0 if r == 0.5 else K.FORM_GENERAL
@@ -180,17 +184,18 @@ def _f11_noise(r: float, x: np.ndarray, w: np.ndarray) -> np.ndarray:
     return noise / np.abs(w * Dw)
 
 
-def _mp_w(x: float, w0: float, r: float, dps: int, order: int, maxiter: int = MAX_ITER):
+def _mp_w(x: float, w0: float, r: float, dps: int, order: int, maxiter: int = MAX_ITER,
+          eta: float = 0.0):
     """Newton in w at fixed x at ``dps`` digits, to 1e-25 relative: (w, dw/dx, converged)."""
     ctx = _mp_context(dps)
     xm, wm, rm = ctx.mpf(x), ctx.mpf(w0), ctx.mpf(r)
     tol = ctx.mpf(10) ** -25
     for _ in range(maxiter):
-        D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order)
+        D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
         step = D / Dw
         wm -= step
         if abs(step) <= tol * abs(wm):
-            D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order)
+            D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
             return float(wm), float(-Dx / Dw), wm > 0
     return float(wm), math.nan, False
 
@@ -296,9 +301,9 @@ def _f11_start_value(r: float, x: float) -> tuple:
     return K._hermite(x, px[i], px[i + 1], pw[i], pw[i + 1], ps[i], ps[i + 1])
 
 
-def _trace(r: float, w_max: float, *, rtol: float, order: int = 0):
+def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 0.0):
     nu = poisson_ratio_of(r)
-    form = _form(r, order)
+    form = _form(r, order, eta)
     w_inc = INCLUDE_FACTOR * w_max + 1.0
     curv_start = None
     pre = (np.empty(0), np.empty(0), np.empty(0))
@@ -312,8 +317,13 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0):
         if order == 1:
             # F(1,1) leaves the origin as Euler-Bernoulli bending, w = (c_0/c_s) x^2 / 2
             curv_start[0] = math.sqrt(2.0 * (1.0 + nu))
-    elif form == K.FORM_NU0:
-        cut = cutoffs_dimensionless(r, w_inc)
+    elif form == K.FORM_PIPE_L:
+        cut = pipe_cutoffs(r, eta, w_inc)[0]
+        w_start = np.concatenate([[0.0], cut])
+        slope_start = np.zeros_like(w_start)
+        slope_start[0] = math.sqrt(2.0 * (1.0 + nu))  # L(0,1) leaves the origin at c_0
+    elif form in (K.FORM_NU0, K.FORM_PIPE_L_NU0):
+        cut = pipe_cutoffs(r, eta, w_inc)[0] if eta > 0.0 else cutoffs_dimensionless(r, w_inc)
         # the branch through the origin is the plane-wave line, handled in closed form
         w_start = cut
         slope_start = np.zeros_like(w_start)
@@ -328,7 +338,7 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0):
     if w_start.size == 0:  # nu = 0 below the first cutoff: only the plane-wave line
         empty = np.empty(0)
         return _Branches(r, w_max, empty, empty, empty, np.zeros(1, dtype=np.int64),
-                         all_cut), bessel_table(1.0, order)
+                         all_cut), pipe_table(eta, 4.0) if eta > 0.0 else bessel_table(1.0, order)
     w_drop = w_max * (1.0 + 1e-12) + 1e-12
     # L(0,1) phase speed stays above ~0.8 c_R >= 0.7 c_s, so every branch has left
     # [0, w_drop] well before x_cap; reaching it is reported as a failure, not hidden.
@@ -336,8 +346,14 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0):
     x_cap = 2.0 * w_inc / 0.7 + 2.0
     if order > 0:
         x_cap += 2.5 * math.sqrt(2.0 * w_inc / math.sqrt(2.0 * (1.0 + nu)))
-    tab = bessel_table(1.5 * max(x_cap, w_inc) + 4.0, order)
-    _, cap = _branch_estimate(r, w_max, order)
+    if eta > 0.0:
+        # a thin wall's L(0,1) above its ring frequency bends like a plate's A0 mode,
+        # w ~ (c_plate/c_s) (1 - eta) x^2 / sqrt(12): room for 2.5 x that too
+        c_plate = math.sqrt(2.0 / (1.0 - nu))  # c_0 / sqrt(1 - nu^2), over c_s
+        x_cap += 2.5 * math.sqrt(math.sqrt(12.0) * w_inc / (c_plate * (1.0 - eta)))
+    s_max = 1.5 * max(x_cap, w_inc) + 4.0
+    tab = pipe_table(eta, s_max) if eta > 0.0 else bessel_table(s_max, order)
+    _, cap = _branch_estimate(r, w_max, order, eta)
     x0, w0, s0, c0 = _split_start(r, form, w_start, slope_start, curv_start, pre, tab)
     for _ in range(6):
         if 16.0 * cap * w_start.size > MEMORY_LIMIT:
@@ -404,10 +420,12 @@ def _mp_bessel_set(ctx, z):
     return ctx.besseli(0, s), ctx.besseli(1, s) / s, ctx.besseli(2, s) / (s * s)
 
 
-def mp_determinant(x, w, r, ctx=None, order: int = 0):
+def mp_determinant(x, w, r, ctx=None, order: int = 0, eta: float = 0.0):
     """(D, D_x, D_w) unscaled, in the mpmath context ``ctx`` (default: mpmath's own):
     L(0,n) for ``order`` 0, F(order,n) otherwise."""
     ctx = mpmath.mp if ctx is None else ctx
+    if eta > 0.0:
+        return mp_pipe_determinant(x, w, r, eta, ctx, r == 0.5)
     x, w, r = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
     if order > 0:
         return combine_flexural(x, w, r, order, *mp_g_set(ctx, r * w * w - x * x, order),
@@ -432,7 +450,8 @@ def _mp_context(dps: int):
 
 
 def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
-               tol: float | None = None, order: int = 0, max_shift: float = MPMATH_MAX_SHIFT):
+               tol: float | None = None, order: int = 0, max_shift: float = MPMATH_MAX_SHIFT,
+               eta: float = 0.0):
     """Newton in x at fixed w at ``dps`` digits, until a step is below ``tol`` relative
     (default 10^(3 - dps)). Returns (x, dw/dx, converged, residual); a root that moved
     by more than ``max_shift`` (relative) from x, or to x <= 0, has not converged.
@@ -443,7 +462,7 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
     tol = ctx.mpf(10) ** (-dps + 3) if tol is None else ctx.mpf(tol)
     ok = False
     for _ in range(maxiter):
-        D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order)
+        D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
         if Dx == 0:
             break
         step = D / Dx
@@ -451,14 +470,14 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
         if abs(step) <= tol * abs(xm):
             ok = True
             break
-    D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order)
+    D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
     den = abs(xm * Dx) + abs(wm * Dw)
     res = float(abs(D) / den) if den else 0.0
     moved = abs(float(xm) - x) > max_shift * max(abs(x), 1e-300) or not xm > 0
     return float(xm), float(-Dx / Dw), ok and not moved, res
 
 
-def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
+def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res, form=K.FORM_NU0):
     """nu = 0: add the exact line w = sqrt(2) x and number all roots by their rank at fixed k.
 
     Ranking at fixed k is the labelling the nu -> 0+ limit gives (there the crossings are
@@ -474,7 +493,7 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
         nw = br.nodes_w[br.node_start[b]:br.node_start[b + 1]]
         for i in np.flatnonzero(xl <= nx[-1]):  # beyond its last node a branch is above w_max
             guess = float(np.interp(xl[i], nx, nw))
-            wb, ok, _, _ = K.newton_w(xl[i], guess, br.r, K.FORM_NU0, tab, NEWTON_TOL, MAX_ITER)
+            wb, ok, _, _ = K.newton_w(xl[i], guess, br.r, form, tab, NEWTON_TOL, MAX_ITER)
             below[i] += (wb if ok else guess) < w[i]
     query = np.concatenate([query, np.arange(w.size)])
     mode = np.concatenate([mode, below])
@@ -493,9 +512,35 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res):
             np.concatenate([res, np.zeros(w.size)]))
 
 
-def _check_memory(r: float, w: np.ndarray, order: int = 0) -> None:
+#: A pipe's root whose double-precision resolution (pipe_root_noise) is worse than
+#: rtol is polished in mpmath with RESCUE_DPS + log10(noise / 1e-16) digits; it may move
+#: by at most max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise) from the double root.
+NOISY_SHIFT_FACTOR = 100.0
+
+
+def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apart,
+                             rtol, maxiter):
+    """Thin walls (and nu -> -1) cost the pipe's determinant digits: the rows of the two
+    surfaces nearly cancel. Roots it cannot resolve to rtol are solved again in mpmath,
+    in place; one that does not converge there is flagged with the reason."""
+    noise = pipe_root_noise(x, wq, r, tab, form == K.FORM_PIPE_L_NU0)
+    for i in np.flatnonzero((noise > rtol) & (x > 0.0)):
+        dps = RESCUE_DPS + int(math.ceil(math.log10(max(noise[i], 1e-16) / 1e-16)))
+        shift = max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise[i])
+        xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=1e-3 * rtol, order=0,
+                                    max_shift=shift, eta=eta)
+        apart[i] = True
+        if ok and ri <= max(BACKWARD_TOL, rtol):
+            x[i], slope[i], conv[i], res[i], reason[i] = xi, si, True, ri, ""
+        else:
+            conv[i] = False
+            reason[i] = (f"the double-precision determinant resolves this root only to "
+                         f"{noise[i]:.2g} (relative) and its {dps}-digit polish did not converge")
+
+
+def _check_memory(r: float, w: np.ndarray, order: int = 0, eta: float = 0.0) -> None:
     w_max = float(w.max())
-    nb, cap = _branch_estimate(r, w_max, order)
+    nb, cap = _branch_estimate(r, w_max, order, eta)
     need = 16.0 * nb * cap + 64.0 * nb * w.size
     if not need <= MEMORY_LIMIT:
         raise ValueError(f"frequencies reach omega a/c_s = {w_max:.4g}: tracing {float(nb):.4g} branches at "
@@ -505,7 +550,7 @@ def _check_memory(r: float, w: np.ndarray, order: int = 0) -> None:
 
 
 def _with_low(r: float, w: np.ndarray, low: np.ndarray, x, slope, conv, res, reason,
-              options: dict, order: int) -> Roots:
+              options: dict, order: int, eta: float = 0.0) -> Roots:
     """Merge the lowest branch's roots at the frequencies ``low`` (solved apart) with the
     tracer's roots at the others, in the order solve_roots returns them."""
     wt = w[low]
@@ -514,7 +559,7 @@ def _with_low(r: float, w: np.ndarray, low: np.ndarray, x, slope, conv, res, rea
     if low.all():
         return Roots(q, np.ones(n, dtype=np.int64), x, wt, slope, conv, res, np.zeros(1), reason)
     rest = np.flatnonzero(~low)
-    other = solve_roots(r, w[rest], order=order, **options)
+    other = solve_roots(r, w[rest], order=order, eta=eta, **options)
     query = np.concatenate([rest[other.query], q])
     fields = [np.concatenate([getattr(other, f), v]) for f, v in (
         ("mode", np.ones(n, dtype=np.int64)), ("x", x), ("w", wt), ("slope", slope),
@@ -524,18 +569,19 @@ def _with_low(r: float, w: np.ndarray, low: np.ndarray, x, slope, conv, res, rea
     return Roots(query[idx], mode, xx, ww, ss, cv, rs, other.cutoffs, rsn)
 
 
-def _with_series(r: float, w: np.ndarray, tiny: np.ndarray, options: dict) -> Roots:
-    """Roots at w <= W_SERIES from the Rayleigh-Love series (L(0,1) only), the others
-    from the tracer."""
+def _with_series(r: float, w: np.ndarray, tiny: np.ndarray, options: dict, eta: float = 0.0) -> Roots:
+    """Roots at w <= W_SERIES from the Rayleigh-Love series (L(0,1) only; for a pipe
+    c / c_0 = 1 - nu^2 x^2 (1 + eta^2) / 4, Love), the others from the tracer."""
     nu = poisson_ratio_of(r)
     c0 = math.sqrt(2.0 * (1.0 + nu))  # c_0 / c_s
+    g = nu * nu * (1.0 + eta * eta) / 4.0
     wt = w[tiny]
     x = wt / c0
-    x = wt / (c0 * (1.0 - nu * nu * x * x / 4.0))  # one step: the correction is < 1e-120
-    slope = c0 * (1.0 - 3.0 * nu * nu * x * x / 4.0)
+    x = wt / (c0 * (1.0 - g * x * x))  # one step: the correction is < 1e-120
+    slope = c0 * (1.0 - 3.0 * g * x * x)
     n = wt.size
     return _with_low(r, w, tiny, x, slope, np.ones(n, dtype=bool), np.zeros(n),
-                     np.full(n, "", dtype=object), options, 0)
+                     np.full(n, "", dtype=object), options, 0, eta)
 
 
 def hutchinson_a2(nu: float) -> float:
@@ -614,34 +660,41 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     if torsional:
         from ._torsional import torsional_roots
         return torsional_roots(w, precision=precision, dps=dps, eta=eta)
-    if eta != 0.0:
-        raise ValueError("only the torsional family of a pipe is traced so far")
+    if eta != 0.0 and order != 0:
+        raise ValueError("the flexural family of a pipe is not traced yet")
     if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
         r = 0.5
-    _check_memory(r, w, order)
+    _check_memory(r, w, order, eta)
     tiny = (w > 0.0) & (w <= W_SERIES) & (order <= 1)
     if tiny.any():
         options = dict(rtol=rtol, precision=precision, dps=dps, strict=strict,
                        progress=progress, maxiter=maxiter)
         if order == 0:
-            return _with_series(r, w, tiny, options)
+            return _with_series(r, w, tiny, options, eta)
         return _with_low(r, w, tiny, *_f11_low(r, w[tiny], options), options, 1)
     srt = np.argsort(w, kind="stable")
     ws = w[srt]
     w_max = float(ws[-1]) if ws[-1] > 0 else 1.0
-    br, tab = _trace(r, w_max, rtol=rtol, order=order)
-    form = _form(r, order)
+    br, tab = _trace(r, w_max, rtol=rtol, order=order, eta=eta)
+    form = _form(r, order, eta)
     qi, mode, x, slope, conv, res = K.solve_queries(ws, br.nodes_x, br.nodes_w, br.nodes_s,
                                                     br.node_start, r, form, tab, rtol,
                                                     NEWTON_TOL, int(maxiter))
     query = srt[qi]
-    if form == K.FORM_NU0:
-        query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,
-                                                           conv, res)
-    wq = w[query]
     reason = np.where(conv, "", f"Newton did not meet rtol={rtol:g} in maxiter={maxiter}"
                       " iterations").astype(object)
     apart = np.zeros(x.size, dtype=bool)  # solved in mpmath already: no rescue or polish
+    if eta > 0.0:
+        _polish_noisy_pipe_roots(r, eta, form, tab, w[query], x, slope, conv, res, reason,
+                                 apart, rtol, int(maxiter))
+    if form in (K.FORM_NU0, K.FORM_PIPE_L_NU0):
+        n0 = x.size
+        query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,
+                                                           conv, res, form)
+        extra = x.size - n0
+        reason = np.concatenate([reason, np.full(extra, "", dtype=object)])
+        apart = np.concatenate([apart, np.ones(extra, dtype=bool)])  # exact: w = sqrt(2) x
+    wq = w[query]
     if order == 1:  # F(1,1) where the double determinant is too noisy: solved apart
         low = np.flatnonzero((mode == 0) & (wq < _f11_start(r)[1][-1]) & (wq > 0.0))
         apart[low] = True
@@ -659,7 +712,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     # neighbouring branch would have another).
     for i in np.flatnonzero(~conv & (res <= RESCUE_BACKWARD) & (x > 0.0) & ~apart):
         xi, si, ok, ri = _mp_polish(x[i], wq[i], r, RESCUE_DPS, int(maxiter), tol=1e-3 * rtol,
-                                    order=order)
+                                    order=order, eta=eta)
         if ok and ri <= max(BACKWARD_TOL, rtol) and abs(si - slope[i]) <= RESCUE_SLOPE_TOL:
             x[i], slope[i], conv[i], res[i], reason[i] = xi, si, True, ri, ""
     if precision == "mpmath":
@@ -668,7 +721,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
                 if x[i] > 0.0 and not apart[i]:  # a root at k = 0 is exact already
                     x0 = x[i]
                     x[i], slope[i], ok, res[i] = _mp_polish(x0, wq[i], r, int(dps), int(maxiter),
-                                                            order=order)
+                                                            order=order, eta=eta)
                     if conv[i] and not ok:
                         reason[i] = (f"the {dps}-digit polish did not converge within "
                                      f"MPMATH_MAX_SHIFT={MPMATH_MAX_SHIFT:g} of the double root")

@@ -70,9 +70,10 @@ def test_torsional_dispersion_is_exact_and_t01_is_c_s():
 
 def test_other_families_of_a_pipe_are_refused_clearly():
     p = _pipe(0.5)
-    for fam, order in [("longitudinal", 0), ("flexural", 1)]:
-        with pytest.raises(ValueError, match="not available for a Pipe"):
-            ph.dispersion(p, [1e3], family=fam, order=order)
+    with pytest.raises(ValueError, match="not available for a Pipe"):
+        ph.dispersion(p, [1e3], family="flexural", order=1)
+    with pytest.raises(ValueError, match="mode shapes of a Pipe's longitudinal modes"):
+        ph.modes_at(p, 1e5).mode_shape(0)
     with pytest.raises(ValueError, match="outside the pipe's wall"):
         ph.modes_at(p, 1e5, family="torsional").mode_shape(0, r=[0.0])
 

@@ -1,0 +1,489 @@
+"""L(0,n) of a pipe: Gazis's frequency equation in a real form that is smooth across the
+lines of phase speed c_p and c_s, and stable at high frequency.
+
+Dimensionless variables of the pipe (outer radius b = 1, inner radius a = eta):
+``x = k b``, ``w = omega b / c_s``, ``r = (c_s/c_p)^2``, ``A = r w^2 - x^2``,
+``B = w^2 - x^2``. The fields (Gazis 1959) are the dilatational P and the shear SV
+potentials, each a solution F of ``F'' + F'/r + c F = 0`` (c = A for P, B for SV). Their
+tractions on a surface r = const, divided by mu (u_z carrying a factor i), are
+
+    P(F):   sigma_rr = (x^2 - B) F - 2 F'/r,        sigma_rz = 2 x F'
+    SV(G):  sigma_rr = -2 x (G'/r + B G),           sigma_rz = (x^2 - B) G'
+
+and the frequency equation is the 4x4 determinant of (sigma_rr, sigma_rz) at r = a and
+r = 1 of two independent solutions of each field.
+
+Near the lines A = 0 and B = 0 the classical Bessel basis (J0, Y0 or I0, K0) changes
+form and carries a logarithm, and the SV field vanishes as B. The basis used there is
+the fundamental one at r = a (y1(a) = 1, y1'(a) = 0; y2(a) = 0, y2'(a) = 1), entire and
+real in c for fixed r, with the SV column of y1 divided by B (its y1'/B is entire as
+well): columns P(y1), P(y2), SV(y1)/B, SV(y2). The determinant is then an entire, real,
+even function of x whose only zeros are the modes.
+
+Where c = -t^2 is strongly negative the fundamental basis is ill-conditioned: y1 and y2
+both grow as exp(t (1 - a)) towards r = 1, and the combinations that stay small there
+cancel (the rounding of the determinant grows as exp(2 t (1 - a)) relative to it). From
+t (1 - a) >= SWITCH_TH on, the pair is therefore taken as the exponentially scaled
+(I0(t r) e^{-t}, K0(t r) e^{t a}), which keeps every entry bounded. The two bases span
+the same space: [y1, y2] = [I0, K0] T with det T = -a, and for the SV pair
+(y1/B, y2) the factor is -a/B, so the determinant changes only by a positive factor (and
+the sign of -a, kept) across the switch: the roots and the ratio D/D_w Newton uses are
+the same on both sides.
+
+The fundamental values are tabulated per eta (Chebyshev pieces, as the solid rod's Bessel
+set): within |c| <= PIECE_WIDTH^2 by one Chebyshev series in c computed in mpmath (so the
+cancellation of the logarithms in the J/Y form near c = 0 never enters), beyond it in
+s = sqrt(|c|) from SciPy. Their c-derivatives are the derivatives of those series.
+
+References
+----------
+D. C. Gazis, J. Acoust. Soc. Am. 31 (1959) 568-578.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numba
+import numpy as np
+from numba.extending import register_jitable
+
+from ._bessel_table import CHEB_DEGREE, PIECE_WIDTH, _clenshaw
+
+__all__ = ["SWITCH_TH", "pipe_table", "pipe_det", "mp_pipe_determinant", "pipe_cutoffs",
+           "combine_pipe_l"]
+
+#: The (I0, K0) pair replaces the fundamental pair where t (1 - eta) reaches this (at the
+#: first table piece boundary beyond it): there the fundamental determinant's rounding is
+#: at most about exp(2 (SWITCH_TH + 2 (1 - eta))) ~ 1e3 ulp.
+SWITCH_TH = 1.0
+#: Slots of the pipe table: 8 functions, then the header (eta, switch piece).
+_HEADER = 8
+
+#: mpmath digits of the table's central piece (|c| <= PIECE_WIDTH^2).
+TABLE_DPS = 40
+
+
+def _cheb_nodes(n):
+    k = np.arange(n)
+    t = np.cos(np.pi * (k + 0.5) / n)
+    basis = np.cos(np.pi * np.outer(np.arange(n), k + 0.5) / n) * (2.0 / n)
+    basis[0] *= 0.5
+    return t, basis
+
+
+def _fundamental_scipy(c_sign, s, a):
+    """(y1, y1'/c, y2, y2') at r = 1 for c = c_sign s^2 (s > 0), from SciPy."""
+    from scipy import special as sp
+
+    sa = s * a
+    if c_sign > 0:
+        j0, j1, y0, y1 = sp.j0(s), sp.j1(s), sp.y0(s), sp.y1(s)
+        j0a, j1a, y0a, y1a = sp.j0(sa), sp.j1(sa), sp.y0(sa), sp.y1(sa)
+        h = 0.5 * math.pi * a
+        return (h * s * (y0 * j1a - j0 * y1a), h * (j1 * y1a - y1 * j1a),
+                h * (y0 * j0a - j0 * y0a), h * s * (j1 * y0a - y1 * j0a))
+    # c = -t^2: products I(t) K(t a) ~ e^{t (1 - a)}, K(t) I(t a) ~ e^{-t (1 - a)}
+    g = np.exp(s * (1.0 - a))
+    i0, i1, k0, k1 = sp.i0e(s), sp.i1e(s), sp.k0e(s), sp.k1e(s)
+    i0a, i1a, k0a, k1a = sp.i0e(sa), sp.i1e(sa), sp.k0e(sa), sp.k1e(sa)
+    return (s * a * (i0 * k1a * g + k0 * i1a / g), a * (k1 * i1a / g - i1 * k1a * g),
+            a * (i0 * k0a * g - k0 * i0a / g), a * s * (i1 * k0a * g + k1 * i0a / g))
+
+
+def _modified_scaled(s, a):
+    """The scaled (I0, K0) pair's values at r = a and 1 (c = -s^2)."""
+    from scipy import special as sp
+
+    sa = s * a
+    e1 = np.exp(-s * (1.0 - a))  # I(t a) e^{-t} = I0e(t a) e^{-t(1-a)}; K(t) e^{t a} likewise
+    return (sp.i0e(sa) * e1, sp.i1e(sa) * e1, sp.i0e(s), sp.i1e(s),
+            sp.k0e(sa), sp.k1e(sa), sp.k0e(s) * e1, sp.k1e(s) * e1)
+
+
+def _fundamental_mp(ctx, c, a):
+    """(y1, y1'/c, y2, y2') at r = 1 and their c-derivatives, in mpmath (real c != 0;
+    c = 0: the values, with derivatives by ``ctx.diff``)."""
+    if c == 0:
+        vals = (ctx.mpf(1), (a * a - 1) / 2, -a * ctx.log(a), a)
+        return vals + tuple(ctx.diff(lambda cc, j=j: _fundamental_mp(ctx, cc, a)[j], c)
+                            for j in range(4))
+    s = ctx.sqrt(abs(c))
+    sa = s * a
+    if c > 0:
+        J, Y = ctx.besselj, ctx.bessely
+        j0, j1, y0, y1 = J(0, s), J(1, s), Y(0, s), Y(1, s)
+        j0a, j1a, y0a, y1a = J(0, sa), J(1, sa), Y(0, sa), Y(1, sa)
+        dj1, dy1 = j0 - j1 / s, y0 - y1 / s  # J1'(z) = J0 - J1 / z
+        dj1a, dy1a = j0a - j1a / sa, y0a - y1a / sa
+        h = ctx.pi * a / 2
+        v1 = y0 * j1a - j0 * y1a
+        v4 = j1 * y0a - y1 * j0a
+        vals = (h * s * v1, h * (j1 * y1a - y1 * j1a), h * (y0 * j0a - j0 * y0a), h * s * v4)
+        ds = (h * v1 + h * s * (-y1 * j1a + a * y0 * dj1a + j1 * y1a - a * j0 * dy1a),
+              h * (dj1 * y1a + a * j1 * dy1a - dy1 * j1a - a * y1 * dj1a),
+              h * (-y1 * j0a - a * y0 * j1a + j1 * y0a + a * j0 * y1a),
+              h * v4 + h * s * (dj1 * y0a - a * j1 * y1a - dy1 * j0a + a * y1 * j1a))
+        g = 1 / (2 * s)  # d/dc = (d/ds) / (2 s)
+    else:
+        bi, bk = ctx.besseli, ctx.besselk
+        i0, i1, k0, k1 = bi(0, s), bi(1, s), bk(0, s), bk(1, s)
+        i0a, i1a, k0a, k1a = bi(0, sa), bi(1, sa), bk(0, sa), bk(1, sa)
+        di1, dk1 = i0 - i1 / s, -k0 - k1 / s  # I1' = I0 - I1 / z, K1' = -K0 - K1 / z
+        di1a, dk1a = i0a - i1a / sa, -k0a - k1a / sa
+        v1 = i0 * k1a + k0 * i1a
+        v4 = i1 * k0a + k1 * i0a
+        vals = (s * a * v1, a * (k1 * i1a - i1 * k1a), a * (i0 * k0a - k0 * i0a), a * s * v4)
+        ds = (a * v1 + s * a * (i1 * k1a + a * i0 * dk1a - k1 * i1a + a * k0 * di1a),
+              a * (dk1 * i1a + a * k1 * di1a - di1 * k1a - a * i1 * dk1a),
+              a * (i1 * k0a - a * i0 * k1a + k1 * i0a - a * k0 * i1a),
+              a * v4 + a * s * (di1 * k0a - a * i1 * k1a + dk1 * i0a + a * k1 * i1a))
+        g = -1 / (2 * s)  # c = -t^2: d/dc = -(d/dt) / (2 t)
+    return vals + tuple(d * g for d in ds)
+
+
+def switch_piece(eta: float) -> int:
+    """First table piece (in s = sqrt(-c)) where the (I0, K0) pair is used."""
+    return max(1, math.ceil(SWITCH_TH / ((1.0 - eta) * PIECE_WIDTH)))
+
+
+@functools.lru_cache(maxsize=32)
+def _pipe_table(eta: float, pieces: int) -> np.ndarray:
+    import mpmath
+    from numpy.polynomial import chebyshev as C
+
+    n = CHEB_DEGREE + 1
+    t, basis = _cheb_nodes(n)
+    tab = np.zeros((2, _HEADER + 1, pieces, n))
+    sw = switch_piece(eta)
+    tab[0, _HEADER, 0, 0] = eta
+    tab[0, _HEADER, 0, 1] = sw
+
+    def put(kind, piece, vals, deriv_scale):
+        for j, v in enumerate(vals):
+            cf = np.asarray(v, dtype=float) @ basis.T
+            tab[kind, j, piece] = cf
+            if deriv_scale is not None:
+                d = C.chebder(cf) * deriv_scale
+                tab[kind, 4 + j, piece, :n - 1] = d
+                tab[kind, 4 + j, piece, n - 1] = 0.0
+
+    # central piece: c in [-W^2, W^2], Chebyshev in c, mpmath values
+    ctx = mpmath.MPContext()
+    ctx.dps = TABLE_DPS
+    cw = PIECE_WIDTH * PIECE_WIDTH
+    am = ctx.mpf(eta)
+    vals = np.array([[float(v) for v in _fundamental_mp(ctx, ctx.mpf(cw) * ctx.mpf(float(tk)), am)[:4]]
+                     for tk in t]).T
+    put(0, 0, vals, 1.0 / cw)
+    tab[1, :, 0] = tab[0, :, 0]
+    for i in range(1, pieces):
+        s = i * PIECE_WIDTH + 0.5 * PIECE_WIDTH * (t + 1.0)
+        put(0, i, _fundamental_scipy(1, s, eta), 2.0 / PIECE_WIDTH)  # d/ds, /(2 s) at run time
+        if i < sw:
+            put(1, i, _fundamental_scipy(-1, s, eta), 2.0 / PIECE_WIDTH)
+        else:
+            put(1, i, _modified_scaled(s, eta), None)
+    return tab
+
+
+def pipe_table(eta: float, s_max: float) -> np.ndarray:
+    """The pipe's table for 0 <= sqrt(|c|) <= s_max: shape (2, 9, pieces, degree + 1).
+
+    Kind 0 (c >= 0) and kind 1 (c < 0), slots y1, y1'/c, y2, y2' and their derivatives in
+    c (piece 0, a series in c) or in s (other pieces); in kind 1 from the switch piece on,
+    the scaled I0, I1 at (a, 1) and K0, K1 at (a, 1). Slot 8 holds eta and the switch piece.
+    """
+    pieces = max(8, 1 << math.ceil(math.log2(max(s_max, 1.0) / PIECE_WIDTH + 1)))
+    return _pipe_table(float(eta), pieces)
+
+
+@register_jitable
+def _slot(tab, kind, j, i, t):
+    return _clenshaw(tab[kind, j, i], t)
+
+
+@numba.njit(cache=True)
+def pipe_values(c, tab):
+    """(mode, t, values) of one pair at c from the table: mode 0 the fundamental values and
+    their c-derivatives, mode 1 the scaled (I0, K0) values (t = sqrt(-c)); mode -1 outside
+    the table."""
+    cw = PIECE_WIDTH * PIECE_WIDTH
+    if abs(c) <= cw:
+        t = c / cw
+        return 0, 0.0, (_slot(tab, 0, 0, 0, t), _slot(tab, 0, 1, 0, t), _slot(tab, 0, 2, 0, t),
+                        _slot(tab, 0, 3, 0, t), _slot(tab, 0, 4, 0, t), _slot(tab, 0, 5, 0, t),
+                        _slot(tab, 0, 6, 0, t), _slot(tab, 0, 7, 0, t))
+    s = math.sqrt(abs(c))
+    i = int(s / PIECE_WIDTH)
+    nan = math.nan
+    if i >= tab.shape[2]:
+        return -1, s, (nan, nan, nan, nan, nan, nan, nan, nan)
+    kind = 0 if c > 0.0 else 1
+    t = 2.0 * (s - i * PIECE_WIDTH) / PIECE_WIDTH - 1.0
+    v = (_slot(tab, kind, 0, i, t), _slot(tab, kind, 1, i, t), _slot(tab, kind, 2, i, t),
+         _slot(tab, kind, 3, i, t), _slot(tab, kind, 4, i, t), _slot(tab, kind, 5, i, t),
+         _slot(tab, kind, 6, i, t), _slot(tab, kind, 7, i, t))
+    if kind == 1 and i >= int(tab[0, _HEADER, 0, 1]):
+        return 1, s, v
+    g = 1.0 / (2.0 * s) if kind == 0 else -1.0 / (2.0 * s)  # d/dc = (d/ds) / (dc/ds)
+    return 0, s, (v[0], v[1], v[2], v[3], v[4] * g, v[5] * g, v[6] * g, v[7] * g)
+
+
+@numba.njit(cache=True)
+def pipe_det(x, w, r, tab, nu0):
+    """(D, D_x, D_w) of the pipe's L(0,n) equation at one point, from its table; with
+    ``nu0`` (nu = 0, r = 1/2) divided by its exact plane-wave factor A."""
+    a = tab[0, _HEADER, 0, 0]
+    X = x * x
+    mA, tA, vA = pipe_values(r * w * w - X, tab)
+    mB, tB, vB = pipe_values(w * w - X, tab)
+    if mA < 0 or mB < 0:
+        return math.nan, math.nan, math.nan
+    return combine_pipe_l(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0)
+
+
+@register_jitable
+def _pair_columns(x, w, XB, a, cx, cw, F):
+    """P-field column (c = A) of one radial function: entries (rr_a, rz_a, rr_b, rz_b)
+    and their x- and w-partials; F = (F, F' at a; F, F' at 1; their c-derivatives)."""
+    Fa, Fpa, Fb, Fpb, dFa, dFpa, dFb, dFpb = F
+    ga = XB * dFa - 2.0 * dFpa / a
+    gb = XB * dFb - 2.0 * dFpb
+    return ((XB * Fa - 2.0 * Fpa / a, 2.0 * x * Fpa, XB * Fb - 2.0 * Fpb, 2.0 * x * Fpb),
+            (4.0 * x * Fa + ga * cx, 2.0 * Fpa + 2.0 * x * dFpa * cx,
+             4.0 * x * Fb + gb * cx, 2.0 * Fpb + 2.0 * x * dFpb * cx),
+            (-2.0 * w * Fa + ga * cw, 2.0 * x * dFpa * cw, -2.0 * w * Fb + gb * cw,
+             2.0 * x * dFpb * cw))
+
+
+@register_jitable
+def _sv_columns(x, w, XB, B, a, cx, cw, G):
+    """SV-field column (c = B) of one radial function, as :func:`_pair_columns`."""
+    Ga, Gpa, Gb, Gpb, dGa, dGpa, dGb, dGpb = G
+    ha = dGpa / a + Ga + B * dGa  # d/dB of (G'/r + B G) at r = a
+    hb = dGpb + Gb + B * dGb
+    return ((-2.0 * x * (Gpa / a + B * Ga), XB * Gpa, -2.0 * x * (Gpb + B * Gb), XB * Gpb),
+            (-2.0 * (Gpa / a + B * Ga) - 2.0 * x * ha * cx, 4.0 * x * Gpa + XB * dGpa * cx,
+             -2.0 * (Gpb + B * Gb) - 2.0 * x * hb * cx, 4.0 * x * Gpb + XB * dGpb * cx),
+            (-2.0 * x * ha * cw, -2.0 * w * Gpa + XB * dGpa * cw,
+             -2.0 * x * hb * cw, -2.0 * w * Gpb + XB * dGpb * cw))
+
+
+@register_jitable
+def _modified_pair(a, t, v):
+    """(I0(t r), K0(t r)) radial data at a and 1 with c-derivatives (d t / dc = -1 / (2t))."""
+    i0a, i1a, i0b, i1b, k0a, k1a, k0b, k1b = v
+    return ((i0a, t * i1a, i0b, t * i1b, -a * i1a / (2.0 * t), -a * i0a / 2.0, -i1b / (2.0 * t),
+             -i0b / 2.0),
+            (k0a, -t * k1a, k0b, -t * k1b, a * k1a / (2.0 * t), -a * k0a / 2.0, k1b / (2.0 * t),
+             -k0b / 2.0))
+
+
+@register_jitable
+def combine_pipe_l(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0=False, noise=False):
+    """Determinant D of the pipe's L(0,n) matrix and its partials (D, D_x, D_w).
+
+    ``vA``/``vB``: the 8 values of the A and B pair. ``mod`` 0: the fundamental pair
+    (y1, y1'/c, y2, y2' at r = 1 and their c-derivatives); 1: the (I0, K0) pair (I0(ta),
+    I1(ta), I0(t), I1(t), K0(ta), K1(ta), K0(t), K1(t); any positive scale per function
+    set), t = sqrt(-c). With ``nu0`` (only for r = 1/2, nu = 0) D / A: there the
+    plane wave omega = c_p k (u_z uniform, A = 0) is an exact mode of every radius ratio,
+    and the column P(y1) is A times (-2, 0, -2 (y1 + y1'/A), 2 x y1'/A) exactly; the
+    tracer adds that line in closed form. With ``noise``, returns (D, P, 0) instead,
+    P the permanent of |M| (times the same factor), which bounds the change of D that
+    relative perturbations of its entries cause. Plain arithmetic only, so one formula
+    serves Numba and mpmath.
+    """
+    X = x * x
+    B = w * w - X
+    A = r * w * w - X
+    XB = X - B
+    # the A pair (P field): c = A, dc/dx = -2x, dc/dw = 2 r w
+    if modA == 0:
+        y1, q1, y2, p2, dy1, dq1, dy2, dp2 = vA
+        if nu0:
+            u, du, cx, cw = y1 + q1, dy1 + dq1, -2.0 * x, 2.0 * r * w
+            c0 = ((-2.0, 0.0, -2.0 * u, 2.0 * x * q1),
+                  (0.0, 0.0, -2.0 * du * cx, 2.0 * q1 + 2.0 * x * dq1 * cx),
+                  (0.0, 0.0, -2.0 * du * cw, 2.0 * x * dq1 * cw))
+        else:
+            c0 = _pair_columns(x, w, XB, a, -2.0 * x, 2.0 * r * w,
+                               (1.0, 0.0, y1, A * q1, 0.0, 0.0, dy1, q1 + A * dq1))
+        c1 = _pair_columns(x, w, XB, a, -2.0 * x, 2.0 * r * w, (0.0, 1.0, y2, p2, 0.0, 0.0, dy2, dp2))
+        fac = 1.0
+    else:
+        Fi, Fk = _modified_pair(a, tA, vA)
+        c0 = _pair_columns(x, w, XB, a, -2.0 * x, 2.0 * r * w, Fi)
+        c1 = _pair_columns(x, w, XB, a, -2.0 * x, 2.0 * r * w, Fk)
+        fac = -a  # det of the basis change [y1, y2] = [I0, K0] T
+        if nu0:
+            fac = fac / A
+    # the B pair (SV field): c = B, dc/dx = -2x, dc/dw = 2w
+    cx, cw = -2.0 * x, 2.0 * w
+    if modB == 0:
+        y1, q1, y2, p2, dy1, dq1, dy2, dp2 = vB
+        # SV(y1) / B, with y1'/B = q1: at r = a (-2x, 0); at r = 1 (-2x (q1 + y1), (x^2 - B) q1)
+        u = q1 + y1
+        du = dq1 + dy1
+        c2 = ((-2.0 * x, 0.0, -2.0 * x * u, XB * q1),
+              (-2.0, 0.0, -2.0 * u - 2.0 * x * du * cx, 4.0 * x * q1 + XB * dq1 * cx),
+              (0.0, 0.0, -2.0 * x * du * cw, -2.0 * w * q1 + XB * dq1 * cw))
+        c3 = _sv_columns(x, w, XB, B, a, cx, cw, (0.0, 1.0, y2, p2, 0.0, 0.0, dy2, dp2))
+    else:
+        Gi, Gk = _modified_pair(a, tB, vB)
+        c2 = _sv_columns(x, w, XB, B, a, cx, cw, Gi)
+        c3 = _sv_columns(x, w, XB, B, a, cx, cw, Gk)
+        fac = fac * (-a / B)  # [SV(y1)/B, SV(y2)] = [SV(I0), SV(K0)] T', det T' = -a / B > 0
+    if noise:  # the permanent of |M|: what rounding of the entries can change D by
+        return (fac * _det4(c0[0], c1[0], c2[0], c3[0]), fac * _perm4(c0[0], c1[0], c2[0], c3[0]),
+                0.0)
+    D = _det4(c0[0], c1[0], c2[0], c3[0])
+    Dx = (_det4(c0[1], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[1], c2[0], c3[0])
+          + _det4(c0[0], c1[0], c2[1], c3[0]) + _det4(c0[0], c1[0], c2[0], c3[1]))
+    Dw = (_det4(c0[2], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[2], c2[0], c3[0])
+          + _det4(c0[0], c1[0], c2[2], c3[0]) + _det4(c0[0], c1[0], c2[0], c3[2]))
+    # the basis change only scales D (its sign kept); its derivative drops out of D / D_w
+    return fac * D, fac * Dx, fac * Dw
+
+
+@register_jitable
+def _det4(c0, c1, c2, c3):
+    """Determinant of the 4x4 with columns c0..c3, by its Laplace expansion in the rows at
+    r = a (0, 1) and at r = 1 (2, 3)."""
+    t01 = c0[0] * c1[1] - c1[0] * c0[1]
+    t02 = c0[0] * c2[1] - c2[0] * c0[1]
+    t03 = c0[0] * c3[1] - c3[0] * c0[1]
+    t12 = c1[0] * c2[1] - c2[0] * c1[1]
+    t13 = c1[0] * c3[1] - c3[0] * c1[1]
+    t23 = c2[0] * c3[1] - c3[0] * c2[1]
+    b01 = c0[2] * c1[3] - c1[2] * c0[3]
+    b02 = c0[2] * c2[3] - c2[2] * c0[3]
+    b03 = c0[2] * c3[3] - c3[2] * c0[3]
+    b12 = c1[2] * c2[3] - c2[2] * c1[3]
+    b13 = c1[2] * c3[3] - c3[2] * c1[3]
+    b23 = c2[2] * c3[3] - c3[2] * c2[3]
+    return t01 * b23 - t02 * b13 + t03 * b12 + t12 * b03 - t13 * b02 + t23 * b01
+
+
+def mp_pipe_determinant(x, w, r, eta, ctx, nu0=False):
+    """(D, D_x, D_w) of the same equation in the mpmath context ``ctx``, the pair of each
+    field chosen by the same rule as the table's (so it is the same function up to a
+    positive factor)."""
+    a = ctx.mpf(eta)
+    x, w, r = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
+    X = x * x
+    s_switch = switch_piece(float(eta)) * PIECE_WIDTH
+    out = []
+    for c in (r * w * w - X, w * w - X):
+        if c < 0 and ctx.sqrt(-c) >= s_switch:
+            t = ctx.sqrt(-c)
+            bi, bk = ctx.besseli, ctx.besselk
+            out += [1, t, (bi(0, t * a), bi(1, t * a), bi(0, t), bi(1, t), bk(0, t * a), bk(1, t * a),
+                           bk(0, t), bk(1, t))]
+        else:
+            out += [0, ctx.mpf(0), _fundamental_mp(ctx, c, a)]
+    return combine_pipe_l(x, w, r, a, *out, nu0)
+
+
+def _radial_factor(w, r, eta):
+    """k = 0 radial factor: the 2x2 of sigma_rr of P(J0), P(Y0) at r = eta and 1."""
+    from scipy import special as sp
+
+    al = w * math.sqrt(r)
+    rows = []
+    for rr in (eta, 1.0):
+        z = al * rr
+        row = []
+        for f0, f1 in ((sp.j0, sp.j1), (sp.y0, sp.y1)):
+            row.append(-w * w * f0(z) + 2.0 * al * f1(z) / rr)  # (x^2 - B) F - 2 F'/r at x = 0
+        rows.append(row)
+    return rows[0][0] * rows[1][1] - rows[0][1] * rows[1][0]
+
+
+def _shear_factor(w, eta):
+    """k = 0 shear factor y1'(1)/B: J1(beta a) Y1(beta) - J1(beta) Y1(beta a)."""
+    from scipy import special as sp
+
+    return sp.j1(w * eta) * sp.y1(w) - sp.j1(w) * sp.y1(w * eta)
+
+
+@functools.lru_cache(maxsize=64)
+def _pipe_cutoffs(r: float, eta: float, w_limit: float):
+    from scipy.optimize import brentq
+
+    h = 1.0 - eta
+    # both factors' roots are at least about pi / (1 - eta) apart (pi / (sqrt(r)(1 - eta))
+    # for the radial one, away from its first, the ring frequency): 60 points per spacing
+    step = math.pi * h / 60.0
+    grid = np.arange(step, w_limit + 2 * step, step)
+    out, why = [], []
+    for name, f in (("shear", lambda w: _shear_factor(w, eta)),
+                    ("dilatational", lambda w: _radial_factor(w, r, eta))):
+        v = f(grid)
+        for i in np.flatnonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0):
+            root = brentq(f, grid[i], grid[i + 1], xtol=1e-15, rtol=8.9e-16)
+            if root <= w_limit:
+                out.append(root)
+                why.append(name)
+    idx = np.argsort(out, kind="stable")
+    return np.asarray(out)[idx], tuple(np.asarray(why, dtype=object)[idx])
+
+
+def pipe_cutoffs(r: float, eta: float, w_limit: float):
+    """Exact cutoffs w = omega b / c_s of L(0,2), L(0,3), ... of a pipe up to ``w_limit``
+    and the factor of each: at k = 0 the determinant factorises into the shear factor
+    J1(beta a) Y1(beta b) - J1(beta b) Y1(beta a) = 0 and the 2x2 radial (dilatational)
+    factor of the P field's sigma_rr at both surfaces (Gazis 1959)."""
+    limit = 2.0 ** math.ceil(math.log2(max(float(w_limit), 1.0)))
+    w, why = _pipe_cutoffs(float(r), float(eta), limit)
+    keep = w <= w_limit
+    return w[keep], tuple(v for v, k in zip(why, keep) if k)
+
+
+@register_jitable
+def _perm4(c0, c1, c2, c3):
+    """Permanent of the 4x4 of absolute values of the columns c0..c3 (as :func:`_det4`)."""
+    t01 = abs(c0[0] * c1[1]) + abs(c1[0] * c0[1])
+    t02 = abs(c0[0] * c2[1]) + abs(c2[0] * c0[1])
+    t03 = abs(c0[0] * c3[1]) + abs(c3[0] * c0[1])
+    t12 = abs(c1[0] * c2[1]) + abs(c2[0] * c1[1])
+    t13 = abs(c1[0] * c3[1]) + abs(c3[0] * c1[1])
+    t23 = abs(c2[0] * c3[1]) + abs(c3[0] * c2[1])
+    b01 = abs(c0[2] * c1[3]) + abs(c1[2] * c0[3])
+    b02 = abs(c0[2] * c2[3]) + abs(c2[2] * c0[3])
+    b03 = abs(c0[2] * c3[3]) + abs(c3[2] * c0[3])
+    b12 = abs(c1[2] * c2[3]) + abs(c2[2] * c1[3])
+    b13 = abs(c1[2] * c3[3]) + abs(c3[2] * c1[3])
+    b23 = abs(c2[2] * c3[3]) + abs(c3[2] * c2[3])
+    return t01 * b23 + t02 * b13 + t03 * b12 + t12 * b03 + t13 * b02 + t23 * b01
+
+
+#: Scale of the root-resolution bound (pipe_root_noise), in units of the double epsilon.
+#: Calibrated against mpmath roots of the independent Gazis determinant (thin walls
+#: eta 0.8-0.99, nu 0.3 and -0.9, 88 roots): the bound with 20 was 16-50x the actual
+#: error; 4 keeps it at least 3x above every error measured.
+VALUE_ULPS = 4.0
+
+
+@numba.njit(cache=True)
+def pipe_root_noise(x, w, r, tab, nu0):
+    """Relative uncertainty of the roots x at fixed w that the double-precision
+    determinant can resolve: VALUE_ULPS * eps * perm|M| / |x D_x| at each (x, w).
+    (Thin walls and strongly negative Poisson ratios lose digits to cancellation between
+    the rows of the two surfaces; the tracer polishes such roots in mpmath.)"""
+    a = tab[0, _HEADER, 0, 0]
+    out = np.empty(x.shape[0])
+    for i in range(x.shape[0]):
+        X = x[i] * x[i]
+        mA, tA, vA = pipe_values(r * w[i] * w[i] - X, tab)
+        mB, tB, vB = pipe_values(w[i] * w[i] - X, tab)
+        if mA < 0 or mB < 0:
+            out[i] = math.inf
+            continue
+        _, P, _ = combine_pipe_l(x[i], w[i], r, a, mA, tA, vA, mB, tB, vB, nu0, True)
+        _, Dx, _ = combine_pipe_l(x[i], w[i], r, a, mA, tA, vA, mB, tB, vB, nu0, False)
+        den = abs(x[i] * Dx)
+        out[i] = VALUE_ULPS * 2.220446049250313e-16 * abs(P) / den if den > 0.0 else math.inf
+    return out
