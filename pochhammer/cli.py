@@ -125,7 +125,7 @@ def _build_parser() -> argparse.ArgumentParser:
                         "flexural (default 0, or 1 for flexural)")
     m.add_argument("--inner-radius", type=float, default=None,
                    help="inner radius, m: a pipe with outer radius --radius (so far its "
-                        "torsional family only)")
+                        "longitudinal and torsional families)")
     g = c.add_argument_group("frequencies (Hz)")
     g.add_argument("--fmin", type=float, default=0.0, help="lowest frequency, Hz (default %(default)s)")
     g.add_argument("--fmax", type=float, default=300e3, help="highest frequency, Hz (default %(default)s)")
