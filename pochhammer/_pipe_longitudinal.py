@@ -349,22 +349,18 @@ def combine_pipe_l(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0=False, noise=Fals
 
 
 @register_jitable
+def _minor(ci, cj, p):
+    """2x2 minor of columns ci, cj in rows p, p + 1."""
+    return ci[p] * cj[p + 1] - cj[p] * ci[p + 1]
+
+
+@register_jitable
 def _det4(c0, c1, c2, c3):
     """Determinant of the 4x4 with columns c0..c3, by its Laplace expansion in the rows at
     r = a (0, 1) and at r = 1 (2, 3)."""
-    t01 = c0[0] * c1[1] - c1[0] * c0[1]
-    t02 = c0[0] * c2[1] - c2[0] * c0[1]
-    t03 = c0[0] * c3[1] - c3[0] * c0[1]
-    t12 = c1[0] * c2[1] - c2[0] * c1[1]
-    t13 = c1[0] * c3[1] - c3[0] * c1[1]
-    t23 = c2[0] * c3[1] - c3[0] * c2[1]
-    b01 = c0[2] * c1[3] - c1[2] * c0[3]
-    b02 = c0[2] * c2[3] - c2[2] * c0[3]
-    b03 = c0[2] * c3[3] - c3[2] * c0[3]
-    b12 = c1[2] * c2[3] - c2[2] * c1[3]
-    b13 = c1[2] * c3[3] - c3[2] * c1[3]
-    b23 = c2[2] * c3[3] - c3[2] * c2[3]
-    return t01 * b23 - t02 * b13 + t03 * b12 + t12 * b03 - t13 * b02 + t23 * b01
+    return (_minor(c0, c1, 0) * _minor(c2, c3, 2) - _minor(c0, c2, 0) * _minor(c1, c3, 2)
+            + _minor(c0, c3, 0) * _minor(c1, c2, 2) + _minor(c1, c2, 0) * _minor(c0, c3, 2)
+            - _minor(c1, c3, 0) * _minor(c0, c2, 2) + _minor(c2, c3, 0) * _minor(c0, c1, 2))
 
 
 def mp_pipe_determinant(x, w, r, eta, ctx, nu0=False):
@@ -443,21 +439,16 @@ def pipe_cutoffs(r: float, eta: float, w_limit: float):
 
 
 @register_jitable
+def _abs_minor(ci, cj, p):
+    return abs(ci[p] * cj[p + 1]) + abs(cj[p] * ci[p + 1])
+
+
+@register_jitable
 def _perm4(c0, c1, c2, c3):
     """Permanent of the 4x4 of absolute values of the columns c0..c3 (as :func:`_det4`)."""
-    t01 = abs(c0[0] * c1[1]) + abs(c1[0] * c0[1])
-    t02 = abs(c0[0] * c2[1]) + abs(c2[0] * c0[1])
-    t03 = abs(c0[0] * c3[1]) + abs(c3[0] * c0[1])
-    t12 = abs(c1[0] * c2[1]) + abs(c2[0] * c1[1])
-    t13 = abs(c1[0] * c3[1]) + abs(c3[0] * c1[1])
-    t23 = abs(c2[0] * c3[1]) + abs(c3[0] * c2[1])
-    b01 = abs(c0[2] * c1[3]) + abs(c1[2] * c0[3])
-    b02 = abs(c0[2] * c2[3]) + abs(c2[2] * c0[3])
-    b03 = abs(c0[2] * c3[3]) + abs(c3[2] * c0[3])
-    b12 = abs(c1[2] * c2[3]) + abs(c2[2] * c1[3])
-    b13 = abs(c1[2] * c3[3]) + abs(c3[2] * c1[3])
-    b23 = abs(c2[2] * c3[3]) + abs(c3[2] * c2[3])
-    return t01 * b23 + t02 * b13 + t03 * b12 + t12 * b03 + t13 * b02 + t23 * b01
+    return (_abs_minor(c0, c1, 0) * _abs_minor(c2, c3, 2) + _abs_minor(c0, c2, 0) * _abs_minor(c1, c3, 2)
+            + _abs_minor(c0, c3, 0) * _abs_minor(c1, c2, 2) + _abs_minor(c1, c2, 0) * _abs_minor(c0, c3, 2)
+            + _abs_minor(c1, c3, 0) * _abs_minor(c0, c2, 2) + _abs_minor(c2, c3, 0) * _abs_minor(c0, c1, 2))
 
 
 #: Scale of the root-resolution bound (pipe_root_noise), in units of the double epsilon.
