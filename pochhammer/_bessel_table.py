@@ -19,7 +19,7 @@ import numpy as np
 from ._determinant import bessel_set_numpy
 from ._flexural import g_set_numpy
 
-__all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval"]
+__all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval", "cheb_nodes"]
 
 #: Width of one Chebyshev piece in the Bessel argument s (dimensionless).
 PIECE_WIDTH = 2.0
@@ -27,6 +27,17 @@ PIECE_WIDTH = 2.0
 CHEB_DEGREE = 18
 
 _CACHE: dict[tuple, np.ndarray] = {}
+
+
+def cheb_nodes(n: int):
+    """Chebyshev points t_k of the first kind on [-1, 1] and the matrix B with
+    coefficients c = f(t) @ B.T of the interpolant sum_j c_j T_j (c_0 already halved)."""
+    k = np.arange(n)
+    t = np.cos(np.pi * (k + 0.5) / n)
+    # c_j = (2/n) sum_k f(t_k) cos(pi j (k + 1/2) / n), with c_0 halved
+    basis = np.cos(np.pi * np.outer(np.arange(n), k + 0.5) / n) * (2.0 / n)
+    basis[0] *= 0.5
+    return t, basis
 
 
 def bessel_table(s_max: float, order: int = 0) -> np.ndarray:
@@ -39,13 +50,9 @@ def bessel_table(s_max: float, order: int = 0) -> np.ndarray:
     pieces = max(8, 1 << math.ceil(math.log2(max(s_max, 1.0) / PIECE_WIDTH + 1)))
     if (order, pieces) not in _CACHE:
         n = CHEB_DEGREE + 1
-        k = np.arange(n)
-        t = np.cos(np.pi * (k + 0.5) / n)  # Chebyshev points of the first kind
+        t, basis = cheb_nodes(n)
         left = np.arange(pieces)[:, None] * PIECE_WIDTH
         s = left + 0.5 * PIECE_WIDTH * (t[None, :] + 1.0)
-        # c_j = (2/n) sum_k f(t_k) cos(pi j (k + 1/2) / n), with c_0 halved
-        basis = np.cos(np.pi * np.outer(np.arange(n), k + 0.5) / n) * (2.0 / n)
-        basis[0] *= 0.5
         tab = np.empty((2, 3, pieces, n))
         for kind, sign in enumerate((1.0, -1.0)):
             z = sign * s * s

@@ -40,6 +40,8 @@ FORM_FLEXURAL = 16
 #: carries its radius ratio).
 FORM_PIPE_L = 8
 FORM_PIPE_L_NU0 = 9  # the same at nu = 0, its plane-wave factor removed
+#: The forms with the nu = 0 plane-wave line divided out (the tracer adds it exactly).
+NU0_FORMS = (FORM_NU0, FORM_PIPE_L_NU0)
 
 _combine = numba.njit(cache=True)(combine)
 _combine_nu0 = numba.njit(cache=True)(combine_nu0)

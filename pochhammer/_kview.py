@@ -53,7 +53,7 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
         br, tab = _trace(r, w_max, rtol=rtol, order=order, eta=eta)
         cutoffs = br.cutoffs
         form = _form(r, order, eta)
-        nu0 = form in (K.FORM_NU0, K.FORM_PIPE_L_NU0)
+        nu0 = form in K.NU0_FORMS
         W, S, C = K.values_at_x(x, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form,
                                 tab, NEWTON_TOL, MAX_ITER)
         apart = np.zeros(W.shape, dtype=bool)
@@ -113,7 +113,7 @@ def _residuals(r, form, tab, x, W):
     R = np.zeros_like(W)
     for q, b in zip(*np.nonzero(np.isfinite(W) & (x[:, None] > 0))):
         R[q, b] = K._backward_error(x[q], W[q, b], *K.det3(x[q], W[q, b], r, form, tab))
-    if form in (K.FORM_NU0, K.FORM_PIPE_L_NU0):
+    if form in K.NU0_FORMS:
         R[:, 0] = 0.0  # the closed-form line
     return R
 
@@ -137,7 +137,7 @@ def zgv_dimensionless(r: float, w_max: float, *, order: int = 0, dps: int = ZGV_
             x, w = _polish_zgv(r, float(nx[i]), float(nw[i]), order, dps, eta)
             if w <= w_max:
                 # rank at this k: the branch index, plus the plane-wave line if it is below
-                mode = b + 1 + int(form in (K.FORM_NU0, K.FORM_PIPE_L_NU0) and math.sqrt(2.0) * x < w)
+                mode = b + 1 + int(form in K.NU0_FORMS and math.sqrt(2.0) * x < w)
                 out.append((mode, x, w))
     out.sort(key=lambda t: t[2])
     return out

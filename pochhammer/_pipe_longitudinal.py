@@ -49,7 +49,7 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
-from ._bessel_table import CHEB_DEGREE, PIECE_WIDTH, _clenshaw
+from ._bessel_table import CHEB_DEGREE, PIECE_WIDTH, _clenshaw, cheb_nodes
 
 __all__ = ["SWITCH_TH", "pipe_table", "pipe_det", "mp_pipe_determinant", "pipe_cutoffs",
            "combine_pipe_l"]
@@ -65,12 +65,33 @@ _HEADER = 8
 TABLE_DPS = 40
 
 
-def _cheb_nodes(n):
-    k = np.arange(n)
-    t = np.cos(np.pi * (k + 0.5) / n)
-    basis = np.cos(np.pi * np.outer(np.arange(n), k + 0.5) / n) * (2.0 / n)
-    basis[0] *= 0.5
-    return t, basis
+def _fundamental_terms(positive, s, a, z0, z1, w0, w1, z0a, z1a, w0a, w1a, pi):
+    """(y1, y1'/c, y2, y2') at r = 1 and their s-derivatives, from the Bessel pair at s
+    and s a: (z, w) = (J, Y) for c = s^2 > 0, (I, K) for c = -s^2 < 0. Plain arithmetic,
+    so one formula serves SciPy arrays and mpmath numbers."""
+    sa = s * a
+    if positive:
+        dz1, dw1 = z0 - z1 / s, w0 - w1 / s  # J1'(z) = J0 - J1 / z
+        dz1a, dw1a = z0a - z1a / sa, w0a - w1a / sa
+        h = pi * a / 2
+        v1 = w0 * z1a - z0 * w1a
+        v4 = z1 * w0a - w1 * z0a
+        vals = (h * s * v1, h * (z1 * w1a - w1 * z1a), h * (w0 * z0a - z0 * w0a), h * s * v4)
+        ds = (h * v1 + h * s * (-w1 * z1a + a * w0 * dz1a + z1 * w1a - a * z0 * dw1a),
+              h * (dz1 * w1a + a * z1 * dw1a - dw1 * z1a - a * w1 * dz1a),
+              h * (-w1 * z0a - a * w0 * z1a + z1 * w0a + a * z0 * w1a),
+              h * v4 + h * s * (dz1 * w0a - a * z1 * w1a - dw1 * z0a + a * w1 * z1a))
+        return vals, ds
+    dz1, dw1 = z0 - z1 / s, -w0 - w1 / s  # I1' = I0 - I1 / z, K1' = -K0 - K1 / z
+    dz1a, dw1a = z0a - z1a / sa, -w0a - w1a / sa
+    v1 = z0 * w1a + w0 * z1a
+    v4 = z1 * w0a + w1 * z0a
+    vals = (s * a * v1, a * (w1 * z1a - z1 * w1a), a * (z0 * w0a - w0 * z0a), a * s * v4)
+    ds = (a * v1 + s * a * (z1 * w1a + a * z0 * dw1a - w1 * z1a + a * w0 * dz1a),
+          a * (dw1 * z1a + a * w1 * dz1a - dz1 * w1a - a * z1 * dw1a),
+          a * (z1 * w0a - a * z0 * w1a + w1 * z0a - a * w0 * z1a),
+          a * v4 + a * s * (dz1 * w0a - a * z1 * w1a + dw1 * z0a + a * w1 * z1a))
+    return vals, ds
 
 
 def _fundamental_scipy(c_sign, s, a):
@@ -79,17 +100,12 @@ def _fundamental_scipy(c_sign, s, a):
 
     sa = s * a
     if c_sign > 0:
-        j0, j1, y0, y1 = sp.j0(s), sp.j1(s), sp.y0(s), sp.y1(s)
-        j0a, j1a, y0a, y1a = sp.j0(sa), sp.j1(sa), sp.y0(sa), sp.y1(sa)
-        h = 0.5 * math.pi * a
-        return (h * s * (y0 * j1a - j0 * y1a), h * (j1 * y1a - y1 * j1a),
-                h * (y0 * j0a - j0 * y0a), h * s * (j1 * y0a - y1 * j0a))
-    # c = -t^2: products I(t) K(t a) ~ e^{t (1 - a)}, K(t) I(t a) ~ e^{-t (1 - a)}
-    g = np.exp(s * (1.0 - a))
-    i0, i1, k0, k1 = sp.i0e(s), sp.i1e(s), sp.k0e(s), sp.k1e(s)
-    i0a, i1a, k0a, k1a = sp.i0e(sa), sp.i1e(sa), sp.k0e(sa), sp.k1e(sa)
-    return (s * a * (i0 * k1a * g + k0 * i1a / g), a * (k1 * i1a / g - i1 * k1a * g),
-            a * (i0 * k0a * g - k0 * i0a / g), a * s * (i1 * k0a * g + k1 * i0a / g))
+        bessel = (sp.j0(s), sp.j1(s), sp.y0(s), sp.y1(s), sp.j0(sa), sp.j1(sa), sp.y0(sa), sp.y1(sa))
+    else:  # used below the switch only, where e^{s} stays far from overflow
+        es, esa = np.exp(s), np.exp(sa)
+        bessel = (sp.i0e(s) * es, sp.i1e(s) * es, sp.k0e(s) / es, sp.k1e(s) / es,
+                  sp.i0e(sa) * esa, sp.i1e(sa) * esa, sp.k0e(sa) / esa, sp.k1e(sa) / esa)
+    return _fundamental_terms(c_sign > 0, s, a, *bessel, math.pi)[0]
 
 
 def _modified_scaled(s, a):
@@ -111,35 +127,10 @@ def _fundamental_mp(ctx, c, a):
                             for j in range(4))
     s = ctx.sqrt(abs(c))
     sa = s * a
-    if c > 0:
-        J, Y = ctx.besselj, ctx.bessely
-        j0, j1, y0, y1 = J(0, s), J(1, s), Y(0, s), Y(1, s)
-        j0a, j1a, y0a, y1a = J(0, sa), J(1, sa), Y(0, sa), Y(1, sa)
-        dj1, dy1 = j0 - j1 / s, y0 - y1 / s  # J1'(z) = J0 - J1 / z
-        dj1a, dy1a = j0a - j1a / sa, y0a - y1a / sa
-        h = ctx.pi * a / 2
-        v1 = y0 * j1a - j0 * y1a
-        v4 = j1 * y0a - y1 * j0a
-        vals = (h * s * v1, h * (j1 * y1a - y1 * j1a), h * (y0 * j0a - j0 * y0a), h * s * v4)
-        ds = (h * v1 + h * s * (-y1 * j1a + a * y0 * dj1a + j1 * y1a - a * j0 * dy1a),
-              h * (dj1 * y1a + a * j1 * dy1a - dy1 * j1a - a * y1 * dj1a),
-              h * (-y1 * j0a - a * y0 * j1a + j1 * y0a + a * j0 * y1a),
-              h * v4 + h * s * (dj1 * y0a - a * j1 * y1a - dy1 * j0a + a * y1 * j1a))
-        g = 1 / (2 * s)  # d/dc = (d/ds) / (2 s)
-    else:
-        bi, bk = ctx.besseli, ctx.besselk
-        i0, i1, k0, k1 = bi(0, s), bi(1, s), bk(0, s), bk(1, s)
-        i0a, i1a, k0a, k1a = bi(0, sa), bi(1, sa), bk(0, sa), bk(1, sa)
-        di1, dk1 = i0 - i1 / s, -k0 - k1 / s  # I1' = I0 - I1 / z, K1' = -K0 - K1 / z
-        di1a, dk1a = i0a - i1a / sa, -k0a - k1a / sa
-        v1 = i0 * k1a + k0 * i1a
-        v4 = i1 * k0a + k1 * i0a
-        vals = (s * a * v1, a * (k1 * i1a - i1 * k1a), a * (i0 * k0a - k0 * i0a), a * s * v4)
-        ds = (a * v1 + s * a * (i1 * k1a + a * i0 * dk1a - k1 * i1a + a * k0 * di1a),
-              a * (dk1 * i1a + a * k1 * di1a - di1 * k1a - a * i1 * dk1a),
-              a * (i1 * k0a - a * i0 * k1a + k1 * i0a - a * k0 * i1a),
-              a * v4 + a * s * (di1 * k0a - a * i1 * k1a + dk1 * i0a + a * k1 * i1a))
-        g = -1 / (2 * s)  # c = -t^2: d/dc = -(d/dt) / (2 t)
+    Z, W = (ctx.besselj, ctx.bessely) if c > 0 else (ctx.besseli, ctx.besselk)
+    vals, ds = _fundamental_terms(c > 0, s, a, Z(0, s), Z(1, s), W(0, s), W(1, s),
+                                  Z(0, sa), Z(1, sa), W(0, sa), W(1, sa), ctx.pi)
+    g = 1 / (2 * s) if c > 0 else -1 / (2 * s)  # d/dc = (d/ds) / (dc/ds), c = +-s^2
     return vals + tuple(d * g for d in ds)
 
 
@@ -154,7 +145,7 @@ def _pipe_table(eta: float, pieces: int) -> np.ndarray:
     from numpy.polynomial import chebyshev as C
 
     n = CHEB_DEGREE + 1
-    t, basis = _cheb_nodes(n)
+    t, basis = cheb_nodes(n)
     tab = np.zeros((2, _HEADER + 1, pieces, n))
     sw = switch_piece(eta)
     tab[0, _HEADER, 0, 0] = eta
@@ -176,8 +167,7 @@ def _pipe_table(eta: float, pieces: int) -> np.ndarray:
     am = ctx.mpf(eta)
     vals = np.array([[float(v) for v in _fundamental_mp(ctx, ctx.mpf(cw) * ctx.mpf(float(tk)), am)[:4]]
                      for tk in t]).T
-    put(0, 0, vals, 1.0 / cw)
-    tab[1, :, 0] = tab[0, :, 0]
+    put(0, 0, vals, 1.0 / cw)  # both signs of c: pipe_values reads it as kind 0
     for i in range(1, pieces):
         s = i * PIECE_WIDTH + 0.5 * PIECE_WIDTH * (t + 1.0)
         put(0, i, _fundamental_scipy(1, s, eta), 2.0 / PIECE_WIDTH)  # d/ds, /(2 s) at run time
@@ -200,8 +190,11 @@ def pipe_table(eta: float, s_max: float) -> np.ndarray:
 
 
 @register_jitable
-def _slot(tab, kind, j, i, t):
-    return _clenshaw(tab[kind, j, i], t)
+def _slots(tab, kind, i, t):
+    """The eight functions of table piece i at its local variable t."""
+    return (_clenshaw(tab[kind, 0, i], t), _clenshaw(tab[kind, 1, i], t), _clenshaw(tab[kind, 2, i], t),
+            _clenshaw(tab[kind, 3, i], t), _clenshaw(tab[kind, 4, i], t), _clenshaw(tab[kind, 5, i], t),
+            _clenshaw(tab[kind, 6, i], t), _clenshaw(tab[kind, 7, i], t))
 
 
 @numba.njit(cache=True)
@@ -211,20 +204,14 @@ def pipe_values(c, tab):
     the table."""
     cw = PIECE_WIDTH * PIECE_WIDTH
     if abs(c) <= cw:
-        t = c / cw
-        return 0, 0.0, (_slot(tab, 0, 0, 0, t), _slot(tab, 0, 1, 0, t), _slot(tab, 0, 2, 0, t),
-                        _slot(tab, 0, 3, 0, t), _slot(tab, 0, 4, 0, t), _slot(tab, 0, 5, 0, t),
-                        _slot(tab, 0, 6, 0, t), _slot(tab, 0, 7, 0, t))
+        return 0, 0.0, _slots(tab, 0, 0, c / cw)
     s = math.sqrt(abs(c))
     i = int(s / PIECE_WIDTH)
     nan = math.nan
     if i >= tab.shape[2]:
         return -1, s, (nan, nan, nan, nan, nan, nan, nan, nan)
     kind = 0 if c > 0.0 else 1
-    t = 2.0 * (s - i * PIECE_WIDTH) / PIECE_WIDTH - 1.0
-    v = (_slot(tab, kind, 0, i, t), _slot(tab, kind, 1, i, t), _slot(tab, kind, 2, i, t),
-         _slot(tab, kind, 3, i, t), _slot(tab, kind, 4, i, t), _slot(tab, kind, 5, i, t),
-         _slot(tab, kind, 6, i, t), _slot(tab, kind, 7, i, t))
+    v = _slots(tab, kind, i, 2.0 * (s - i * PIECE_WIDTH) / PIECE_WIDTH - 1.0)
     if kind == 1 and i >= int(tab[0, _HEADER, 0, 1]):
         return 1, s, v
     g = 1.0 / (2.0 * s) if kind == 0 else -1.0 / (2.0 * s)  # d/dc = (d/ds) / (dc/ds)
@@ -291,7 +278,7 @@ def combine_pipe_l(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0=False, noise=Fals
     set), t = sqrt(-c). With ``nu0`` (only for r = 1/2, nu = 0) D / A: there the
     plane wave omega = c_p k (u_z uniform, A = 0) is an exact mode of every radius ratio,
     and the column P(y1) is A times (-2, 0, -2 (y1 + y1'/A), 2 x y1'/A) exactly; the
-    tracer adds that line in closed form. With ``noise``, returns (D, P, 0) instead,
+    tracer adds that line in closed form. With ``noise``, returns (D, D_x, P) instead,
     P the permanent of |M| (times the same factor), which bounds the change of D that
     relative perturbations of its entries cause. Plain arithmetic only, so one formula
     serves Numba and mpmath.
@@ -336,12 +323,11 @@ def combine_pipe_l(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0=False, noise=Fals
         c2 = _sv_columns(x, w, XB, B, a, cx, cw, Gi)
         c3 = _sv_columns(x, w, XB, B, a, cx, cw, Gk)
         fac = fac * (-a / B)  # [SV(y1)/B, SV(y2)] = [SV(I0), SV(K0)] T', det T' = -a / B > 0
-    if noise:  # the permanent of |M|: what rounding of the entries can change D by
-        return (fac * _det4(c0[0], c1[0], c2[0], c3[0]), fac * _perm4(c0[0], c1[0], c2[0], c3[0]),
-                0.0)
     D = _det4(c0[0], c1[0], c2[0], c3[0])
     Dx = (_det4(c0[1], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[1], c2[0], c3[0])
           + _det4(c0[0], c1[0], c2[1], c3[0]) + _det4(c0[0], c1[0], c2[0], c3[1]))
+    if noise:  # the permanent of |M|: what rounding of the entries can change D by
+        return fac * D, fac * Dx, fac * _perm4(c0[0], c1[0], c2[0], c3[0])
     Dw = (_det4(c0[2], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[2], c2[0], c3[0])
           + _det4(c0[0], c1[0], c2[2], c3[0]) + _det4(c0[0], c1[0], c2[0], c3[2]))
     # the basis change only scales D (its sign kept); its derivative drops out of D / D_w
@@ -473,8 +459,7 @@ def pipe_root_noise(x, w, r, tab, nu0):
         if mA < 0 or mB < 0:
             out[i] = math.inf
             continue
-        _, P, _ = combine_pipe_l(x[i], w[i], r, a, mA, tA, vA, mB, tB, vB, nu0, True)
-        _, Dx, _ = combine_pipe_l(x[i], w[i], r, a, mA, tA, vA, mB, tB, vB, nu0, False)
+        _, Dx, P = combine_pipe_l(x[i], w[i], r, a, mA, tA, vA, mB, tB, vB, nu0, True)
         den = abs(x[i] * Dx)
         out[i] = VALUE_ULPS * 2.220446049250313e-16 * abs(P) / den if den > 0.0 else math.inf
     return out

@@ -317,21 +317,14 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
         if order == 1:
             # F(1,1) leaves the origin as Euler-Bernoulli bending, w = (c_0/c_s) x^2 / 2
             curv_start[0] = math.sqrt(2.0 * (1.0 + nu))
-    elif form == K.FORM_PIPE_L:
-        cut = pipe_cutoffs(r, eta, w_inc)[0]
-        w_start = np.concatenate([[0.0], cut])
-        slope_start = np.zeros_like(w_start)
-        slope_start[0] = math.sqrt(2.0 * (1.0 + nu))  # L(0,1) leaves the origin at c_0
-    elif form in (K.FORM_NU0, K.FORM_PIPE_L_NU0):
-        cut = pipe_cutoffs(r, eta, w_inc)[0] if eta > 0.0 else cutoffs_dimensionless(r, w_inc)
-        # the branch through the origin is the plane-wave line, handled in closed form
-        w_start = cut
-        slope_start = np.zeros_like(w_start)
     else:
-        cut = cutoffs_dimensionless(r, w_inc)
+        cut = pipe_cutoffs(r, eta, w_inc)[0] if eta > 0.0 else cutoffs_dimensionless(r, w_inc)
         w_start = np.concatenate([[0.0], cut])
         slope_start = np.zeros_like(w_start)
         slope_start[0] = math.sqrt(2.0 * (1.0 + nu))  # c_0/c_s: L(0,1) leaves the origin at c_0
+        if form in K.NU0_FORMS:
+            # the branch through the origin is the plane-wave line, handled in closed form
+            w_start, slope_start = w_start[1:], slope_start[1:]
     if curv_start is None:
         curv_start = np.zeros_like(w_start)
     all_cut = np.concatenate([[0.0], cut]) if order <= 1 else cut
@@ -477,7 +470,7 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
     return float(xm), float(-Dx / Dw), ok and not moved, res
 
 
-def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res, form=K.FORM_NU0):
+def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res, form):
     """nu = 0: add the exact line w = sqrt(2) x and number all roots by their rank at fixed k.
 
     Ranking at fixed k is the labelling the nu -> 0+ limit gives (there the crossings are
@@ -687,7 +680,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     if eta > 0.0:
         _polish_noisy_pipe_roots(r, eta, form, tab, w[query], x, slope, conv, res, reason,
                                  apart, rtol, int(maxiter))
-    if form in (K.FORM_NU0, K.FORM_PIPE_L_NU0):
+    if form in K.NU0_FORMS:
         n0 = x.size
         query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,
                                                            conv, res, form)
