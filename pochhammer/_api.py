@@ -331,8 +331,12 @@ def frequencies_at(rod: Rod, wavenumbers, *, fmax: float, family: str = "longitu
         torsional=family == "torsional", rtol=rtol, eta=_eta(rod))
     if not conv.all():
         i = int(np.flatnonzero(~conv)[0])
+        why = f"backward error {res[i]:.3g}"
+        if _eta(rod) > 0.0 and res[i] <= rtol:  # flagged by _kview: the wall's cancellation
+            why = (f"the double-precision determinant of this pipe cannot resolve it to rtol={rtol:g}; "
+                   "its thin wall costs digits (docs/families.md): pass a larger rtol")
         raise TracerError(f"{mode_label(family, order, int(mode[i]))} at k = {kq[q[i]]!r} rad/m did "
-                          f"not converge (backward error {res[i]:.3g})")
+                          f"not converge ({why})")
     roots = Roots(q, mode, x[q], w, slope, conv, res, cutoffs, np.full(q.size, "", dtype=object))
     f = w * rod.c_s / (2 * math.pi * rod.radius)
     return DispersionCurves(rod, np.unique(f), _branches(rod, roots, f, family, order), family,
