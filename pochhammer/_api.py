@@ -22,14 +22,10 @@ FAMILIES = ("longitudinal", "torsional", "flexural")
 
 
 def _check_rod(rod, family: str = "longitudinal"):
-    """A Rod, or a Pipe for the families traced for pipes so far (torsional, longitudinal)."""
+    """A Rod or a Pipe (every family is traced for both)."""
     from ._pipe import Pipe
 
     if isinstance(rod, Pipe):
-        if family == "flexural":
-            raise ValueError("family='flexural' is not available for a Pipe yet: its longitudinal "
-                             "L(0,n) and torsional T(0,n) modes are; for the flexural modes of a "
-                             "pipe see pochhammer.bench.collocation")
         return rod
     if not isinstance(rod, Rod):
         raise TypeError(f"rod={rod!r} must be a pochhammer.Rod or pochhammer.Pipe")
@@ -255,7 +251,10 @@ def cutoff_frequencies(rod: Rod, count: int, *, family: str = "longitudinal", or
       ("dilatational", Gazis 1959);
     * T(0,n), n >= 2: ``J2(beta a) = 0`` ("shear");
     * F(m,n): ``J_m'(beta a) = 0`` ("axial shear") or the in-plane (plane-strain)
-      vibrations of the disc ("plane strain").
+      vibrations of the disc ("plane strain"); of a pipe, ``J_m'(beta a) Y_m'(beta b) -
+      J_m'(beta b) Y_m'(beta a) = 0`` ("axial shear") or the in-plane vibrations of the
+      ring ("plane strain", a 4x4 of both fields' sigma_rr and sigma_rtheta at both
+      surfaces; Gazis 1959).
 
     L(0,1), T(0,1) and F(1,1) start at f = 0 and are not listed (F(m,1), m >= 2, has a
     cutoff and is). With ``with_factors`` returns ``(frequencies, factors)``, the second a
@@ -285,6 +284,10 @@ def cutoff_frequencies(rod: Rod, count: int, *, family: str = "longitudinal", or
         elif family == "torsional":
             w = torsional_zeros(_eta(rod), w_lim)
             why = np.full(w.size, "shear")
+        elif _eta(rod) > 0.0:
+            from ._pipe_flexural import pipe_f_cutoffs
+
+            w, why = pipe_f_cutoffs(r, _eta(rod), order, w_lim)
         else:
             w, why = cutoffs_flexural(r, order, w_lim)
         if w.size >= count:
@@ -333,8 +336,9 @@ def frequencies_at(rod: Rod, wavenumbers, *, fmax: float, family: str = "longitu
         i = int(np.flatnonzero(~conv)[0])
         why = f"backward error {res[i]:.3g}"
         if _eta(rod) > 0.0 and res[i] <= rtol:  # flagged by _kview: the wall's cancellation
-            why = (f"the double-precision determinant of this pipe cannot resolve it to rtol={rtol:g}; "
-                   "its thin wall costs digits (docs/families.md): pass a larger rtol")
+            why = (f"the double-precision determinant of this pipe cannot resolve it to rtol={rtol:g} "
+                   "and its mpmath polish did not converge; its thin wall costs digits "
+                   "(docs/families.md): pass a larger rtol")
         raise TracerError(f"{mode_label(family, order, int(mode[i]))} at k = {kq[q[i]]!r} rad/m did "
                           f"not converge ({why})")
     roots = Roots(q, mode, x[q], w, slope, conv, res, cutoffs, np.full(q.size, "", dtype=object))

@@ -23,6 +23,7 @@ import numpy as np
 from ._bessel_table import table_eval
 from ._determinant import combine, combine_nu0
 from ._flexural import combine_flexural
+from ._pipe_flexural import pipe_f_det
 from ._pipe_longitudinal import pipe_det
 
 STATUS_OK = 0
@@ -40,6 +41,9 @@ FORM_FLEXURAL = 16
 #: carries its radius ratio).
 FORM_PIPE_L = 8
 FORM_PIPE_L_NU0 = 9  # the same at nu = 0, its plane-wave factor removed
+#: F(m,n) of a pipe (_pipe_flexural.pipe_f_det) is form FORM_PIPE_F + m, with the pipe's
+#: F(m,n) table (which carries its radius ratio and m).
+FORM_PIPE_F = 64
 #: The forms with the nu = 0 plane-wave line divided out (the tracer adds it exactly).
 NU0_FORMS = (FORM_NU0, FORM_PIPE_L_NU0)
 
@@ -51,6 +55,8 @@ _combine_flexural = numba.njit(cache=True)(combine_flexural)
 @numba.njit(cache=True)
 def det3(x, w, r, form, tab):
     """Scaled determinant and partials (D, D_x, D_w) at one point."""
+    if form >= FORM_PIPE_F:
+        return pipe_f_det(x, w, r, tab)
     if form == FORM_PIPE_L or form == FORM_PIPE_L_NU0:
         return pipe_det(x, w, r, tab, form == FORM_PIPE_L_NU0)
     X = x * x

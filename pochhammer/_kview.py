@@ -18,9 +18,9 @@ import numpy as np
 from . import _kernels as K
 from ._rod import poisson_ratio_of
 from ._torsional import torsional_zeros
-from ._pipe_longitudinal import pipe_root_noise
-from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NU_ZERO_TOL, RTOL, TracerError,
-                      _f11_start, _f11_start_value, _form, _mp_w, _trace, mp_determinant)
+from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NOISY_SHIFT_FACTOR, NU_ZERO_TOL,
+                      RESCUE_DPS, RTOL, TracerError, _f11_start, _f11_start_value, _form, _mp_w,
+                      _trace, mp_determinant, pipe_noise)
 
 __all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
 
@@ -58,7 +58,7 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
                                 tab, NEWTON_TOL, MAX_ITER)
         apart = np.zeros(W.shape, dtype=bool)
         if order == 1:
-            apart[:, 0] = _f11_near_origin(r, x, W, S, C)
+            apart[:, 0] = _f11_near_origin(r, x, W, S, C, eta)
         at0 = x == 0.0
         if at0.any():  # the k = 0 values are the exact cutoffs (and the origin)
             start = (br.cutoffs[1:] if nu0 else br.cutoffs)[:W.shape[1]]
@@ -74,13 +74,8 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
             apart = np.concatenate([np.zeros((x.size, 1), dtype=bool), apart], axis=1)
         R = np.where(apart, 0.0, _residuals(r, form, tab, x, np.where(apart, np.nan, W)))
         C = C & ~(R > max(BACKWARD_TOL, rtol))
-        if eta > 0.0:  # roots the double determinant cannot resolve to rtol: flagged
-            noisy = np.zeros(W.shape, dtype=bool)
-            q_, b_ = np.nonzero(np.isfinite(W) & ~apart & (x[:, None] > 0))
-            # its resolution in x at fixed w, as a relative error in w at fixed x
-            noisy[q_, b_] = pipe_root_noise(x[q_], W[q_, b_], r, tab, nu0) * np.abs(
-                S[q_, b_] * x[q_] / W[q_, b_]) > rtol
-            C = C & ~noisy
+        if eta > 0.0:  # roots the double determinant cannot resolve to rtol
+            _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol)
         traced = W[:, 1:] if nu0 else W
         for q in range(x.size):  # one symmetry class: branches never cross for k > 0
             v = traced[q][np.isfinite(traced[q]) & (traced[q] <= w_max)]
@@ -98,13 +93,31 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
     return q, mode, w, s, c, res, cutoffs
 
 
-def _f11_near_origin(r, x, W, S, C):
+def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
+    """A pipe's roots whose double-precision resolution (its bound in x at fixed w, as a
+    relative error in w at fixed x) is worse than rtol: Newton in w in mpmath with the
+    digits the cancellation costs; flagged (C False) if that does not converge within
+    NOISY_SHIFT_FACTOR times the bound of the double root."""
+    q_, b_ = np.nonzero(np.isfinite(W) & ~apart & (x[:, None] > 0))
+    noise = pipe_noise(x[q_], W[q_, b_], r, form, tab) * np.abs(S[q_, b_] * x[q_] / W[q_, b_])
+    for q, b, nz in zip(q_[noise > rtol], b_[noise > rtol], noise[noise > rtol]):
+        dps = RESCUE_DPS + int(math.ceil(math.log10(max(nz, 1e-16) / 1e-16)))
+        w0 = float(W[q, b])
+        wm, sm, ok = _mp_w(float(x[q]), w0, r, dps, order, eta=eta)
+        if ok and abs(wm - w0) <= max(1e-12, NOISY_SHIFT_FACTOR * nz) * w0:
+            W[q, b], S[q, b], R[q, b], C[q, b] = wm, sm, 0.0, True
+            apart[q, b] = True
+        else:
+            C[q, b] = False
+
+
+def _f11_near_origin(r, x, W, S, C, eta=0.0):
     """F(1,1) below the x where the double determinant is trusted: Newton in w in mpmath
     (to 1e-25, where the double residual would be noise). Returns the mask of x so solved."""
-    low = (x > 0.0) & (x < _f11_start(r)[0][-1])
+    low = (x > 0.0) & (x < _f11_start(r, eta)[0][-1])
     for q in np.flatnonzero(low):
-        guess, _ = _f11_start_value(r, float(x[q]))
-        W[q, 0], S[q, 0], C[q, 0] = _mp_w(float(x[q]), max(guess, 1e-300), r, 60, 1)
+        guess, _ = _f11_start_value(r, float(x[q]), eta)
+        W[q, 0], S[q, 0], C[q, 0] = _mp_w(float(x[q]), max(guess, 1e-300), r, 60, 1, eta=eta)
     return low
 
 
@@ -147,10 +160,15 @@ def _polish_zgv(r, x0, w0, order, dps, eta=0.0):
     ctx = mpmath.MPContext()
     ctx.dps = dps
     rm = ctx.mpf(r)
+    # findroot's tolerance is absolute: scale both equations by the size of D's
+    # derivatives at the start (a constant, so the root is unchanged; a pipe's 6x6 is
+    # far larger than a rod's 2x2 or 3x3)
+    _, Dx0, Dw0 = mp_determinant(ctx.mpf(x0), ctx.mpf(w0), rm, ctx, order, eta)
+    scale = 1 / (abs(x0 * Dx0) + abs(w0 * Dw0))
 
     def eqs(x, w):
         D, Dx, Dw = mp_determinant(x, w, rm, ctx, order, eta)
-        return D, Dx
+        return D * scale, Dx * scale
 
     try:
         sol = ctx.findroot(eqs, (ctx.mpf(x0), ctx.mpf(w0)), tol=ctx.mpf(10) ** (-2 * dps + 10))

@@ -19,6 +19,8 @@ from . import _kernels as K
 from ._bessel_table import bessel_table
 from ._determinant import combine
 from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
+from ._pipe_flexural import (mp_pipe_f_determinant, pipe_f_cutoffs, pipe_f_root_noise, pipe_f_table,
+                             pipe_f_w_noise)
 from ._pipe_longitudinal import mp_pipe_determinant, pipe_cutoffs, pipe_root_noise, pipe_table
 from ._results import spell_label
 from .progress import Progress
@@ -151,6 +153,8 @@ def _form(r: float, order: int = 0, eta: float = 0.0) -> int:
     """The kernel's determinant: F(m,n) for order m >= 1; for L(0,n), nu = 0 exactly
     (r = 1/2) has an exact plane-wave factor that crosses every branch; L(0,n) of a pipe
     (radius ratio ``eta`` > 0) its own."""
+    if eta > 0.0 and order > 0:
+        return K.FORM_PIPE_F + order
     if eta > 0.0:
         return K.FORM_PIPE_L_NU0 if r == 0.5 else K.FORM_PIPE_L
     if order > 0:
@@ -162,15 +166,32 @@ def _form(r: float, order: int = 0, eta: float = 0.0) -> int:
 #: sensitivity to rounding of its Bessel values, relative to |w D_w| at the root,
 #: falls below this (measured at run time, :func:`_f11_start`).
 F11_NOISE_TARGET = 1e-13
+#: The same for a pipe, where it is the resolution bound of its 6x6 (pipe_f_w_noise, 50x
+#: pessimistic on the median), which a thin wall hardly gets below (1e-9 at eta 0.95):
+#: from there the double root serves the continuation (its Newton accepts a stall at
+#: NOISE_STEP = 1e-8), and every final root whose bound exceeds rtol is polished in
+#: mpmath (_polish_noisy_pipe_roots).
+F11_NOISE_TARGET_PIPE = 1e-8
 #: mpmath nodes of F(1,1): this many, geometric from k a = 1e-4 to F11_X_MAX.
 F11_NODES = 48
 F11_X_MAX = 8.0
+#: A pipe's F(1,1) costs about ten times as much per mpmath evaluation (a 6x6 and series
+#: in place of a 3x3 and Bessel functions): half the nodes, from k b = 1e-3 (the Hermite
+#: interpolant between them is only the continuation's guess; every root below x_d is
+#: solved in mpmath).
+F11_NODES_PIPE = 24
+F11_X_MIN_PIPE = 1e-3
 
 
-def _f11_noise(r: float, x: np.ndarray, w: np.ndarray) -> np.ndarray:
+def _f11_noise(r: float, x: np.ndarray, w: np.ndarray, eta: float = 0.0) -> np.ndarray:
     """Relative change of the F(1,1) root in w that rounding its Bessel values by one
-    unit (2.2e-16, eight fixed sign patterns) causes, at the roots (x, w)."""
+    unit (2.2e-16, eight fixed sign patterns) causes, at the roots (x, w); for a pipe
+    (``eta`` > 0) the first-order bound of its determinant (pipe_f_w_noise)."""
     from ._flexural import g_set_numpy
+
+    if eta > 0.0:
+        return pipe_f_w_noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r,
+                              pipe_f_table(eta, 1, 4.0 * F11_X_MAX))
 
     ga = g_set_numpy(r * w * w - x * x, 1)[:3]
     gb = g_set_numpy(w * w - x * x, 1)[:3]
@@ -200,35 +221,51 @@ def _mp_w(x: float, w0: float, r: float, dps: int, order: int, maxiter: int = MA
     return float(wm), math.nan, False
 
 
+#: Digits lost per decade of k b towards the origin by a pipe's F(m,n) determinant on
+#: F(1,1): its P and SH fields of both radial functions and the divided SV columns all
+#: tend to one rigid motion, and D falls as about (k b)^12 (measured: 1e-48 at k b = 1e-4
+#: from terms of order 1).
+F11_PIPE_DIGITS_PER_DECADE = 12
+
+
+def _f11_dps(x: float, eta: float) -> int:
+    """mpmath digits for F(1,1) at x near the origin."""
+    if eta == 0.0:
+        return RESCUE_DPS + 20
+    return RESCUE_DPS + 20 + int(math.ceil(F11_PIPE_DIGITS_PER_DECADE * max(0.0, -math.log10(x))))
+
+
 @functools.lru_cache(maxsize=64)
-def _f11_start(r: float):
+def _f11_start(r: float, eta: float = 0.0):
     """F(1,1) from the origin to x_d, where the double determinant becomes trustworthy
     (its noise at the roots below F11_NOISE_TARGET): nodes (x, w, dw/dx) solved in
-    mpmath on a geometric grid up to F11_X_MAX, the origin first."""
+    mpmath on a geometric grid up to F11_X_MAX, the origin first. A pipe (radius ratio
+    ``eta``) bends with the radius of gyration sqrt(1 + eta^2) / 2 of its section."""
     nu = poisson_ratio_of(r)
-    c0 = math.sqrt(2.0 * (1.0 + nu))
-    xs = np.geomspace(1e-4, F11_X_MAX, F11_NODES)
+    c0 = math.sqrt(2.0 * (1.0 + nu)) * math.sqrt(1.0 + eta * eta)
+    xs = (np.geomspace(1e-4, F11_X_MAX, F11_NODES) if eta == 0.0
+          else np.geomspace(F11_X_MIN_PIPE, F11_X_MAX, F11_NODES_PIPE))
     ws, ss = [], []
     # each guess extrapolates the local power law w ~ x^p (p = 2 at the origin, where
     # Euler-Bernoulli is exact); the digits cover the noise near the origin
     w_guess, p = 0.5 * c0 * xs[0] ** 2, 2.0
-    dps = RESCUE_DPS + 20
     for j, xi in enumerate(xs):
         if j > 0:
             w_guess = ws[-1] * (xi / xs[j - 1]) ** p
-        wi, si, ok = _mp_w(float(xi), w_guess, r, dps, 1)
+        wi, si, ok = _mp_w(float(xi), w_guess, r, _f11_dps(float(xi), eta), 1, eta=eta)
         if not ok:
             raise TracerError(f"F(1,1) at nu = {nu:.6g}: its mpmath start did not converge at k a = {xi:.6g}")
         ws.append(wi)
         ss.append(si)
         p = xi * si / wi
     ws, ss = np.asarray(ws), np.asarray(ss)
-    ok = _f11_noise(r, xs, ws) <= F11_NOISE_TARGET
+    ok = _f11_noise(r, xs, ws, eta) <= (F11_NOISE_TARGET if eta == 0.0 else F11_NOISE_TARGET_PIPE)
     # the noise falls as about x^-3 but dips at isolated points: ask for 4 good in a row
     good = np.flatnonzero(np.convolve(ok, np.ones(4), "valid") == 4)
     if not good.size:
+        wall = _WALL_TEXT.format(eta=eta) if eta > 0.0 else ""
         raise TracerError(f"F(1,1) at nu = {nu:.6g}: the double-precision determinant is too noisy "
-                          f"up to k a = {F11_X_MAX:g}")
+                          f"up to k a = {F11_X_MAX:g}{wall}")
     keep = good[0] + 1
     return (np.concatenate([[0.0], xs[:keep]]), np.concatenate([[0.0], ws[:keep]]),
             np.concatenate([[0.0], ss[:keep]]))
@@ -247,7 +284,7 @@ SPLIT_POINTS = 20_001
 SPLIT_WINDOW = 1e-2
 
 
-def _split_start(r, form, w_start, slope_start, curv_start, pre, tab):
+def _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta=0.0):
     """(x_start, w, slope, curvature) for the kernel: x = 0 and the cutoffs as they are,
     unless two cutoffs coincide (COINCIDENT_TOL); then every branch's value at X_SPLIT."""
     gaps = np.diff(w_start)
@@ -262,7 +299,7 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab):
             e += 1
         if e - b == 1:
             if b == 0 and pre[0].size > 1:  # F(1,1): its mpmath nodes
-                w[b], s[b] = _f11_start_value(r, x)
+                w[b], s[b] = _f11_start_value(r, x, eta)
             else:
                 guess = w_start[b] + slope_start[b] * x + 0.5 * curv_start[b] * x * x
                 w[b], ok, s[b], _ = K.newton_w(x, guess, r, form, tab, NEWTON_TOL, MAX_ITER)
@@ -293,12 +330,26 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab):
     return x, w, s, np.zeros_like(w)
 
 
-def _f11_start_value(r: float, x: float) -> tuple:
+def _f11_start_value(r: float, x: float, eta: float = 0.0) -> tuple:
     """(w, dw/dx) of F(1,1) at x <= x_d, the cubic Hermite interpolant of its mpmath nodes
     (the values the kernel's branch 0 takes there)."""
-    px, pw, ps = _f11_start(r)
+    px, pw, ps = _f11_start(r, eta)
     i = min(max(int(np.searchsorted(px, x)) - 1, 0), px.size - 2)
     return K._hermite(x, px[i], px[i + 1], pw[i], pw[i + 1], ps[i], ps[i + 1])
+
+
+#: Why a thin pipe's F(m,n) can fail: appended to the tracer's error.
+_WALL_TEXT = (" (a pipe of radius ratio {eta:g}: near k = 0 and at low frequency its 6x6 loses "
+              "the digits the continuation needs, as the tractions at its two surfaces nearly "
+              "cancel and its fields tend to one rigid motion; a thicker wall, radius ratio up to "
+              "about 0.95 for F(m,n), m >= 2, and 0.97 for F(1,n) at nu = 0.3, is within reach)")
+
+
+def _table(eta: float, order: int, s_max: float) -> np.ndarray:
+    """The kernel's table for the form of (eta, order), covering sqrt|c| <= s_max."""
+    if eta > 0.0:
+        return pipe_f_table(eta, order, s_max) if order > 0 else pipe_table(eta, s_max)
+    return bessel_table(s_max, order)
 
 
 def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 0.0):
@@ -308,15 +359,16 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
     curv_start = None
     pre = (np.empty(0), np.empty(0), np.empty(0))
     if order == 1:
-        pre = _f11_start(r)
+        pre = _f11_start(r, eta)
     if order > 0:
-        cut = cutoffs_flexural(r, order, w_inc)[0]
+        cut = (pipe_f_cutoffs(r, eta, order, w_inc) if eta > 0.0 else cutoffs_flexural(r, order, w_inc))[0]
         w_start = np.concatenate([[0.0], cut]) if order == 1 else cut
         slope_start = np.zeros_like(w_start)  # D is even in x: every branch leaves k = 0 flat
         curv_start = np.zeros_like(w_start)
         if order == 1:
-            # F(1,1) leaves the origin as Euler-Bernoulli bending, w = (c_0/c_s) x^2 / 2
-            curv_start[0] = math.sqrt(2.0 * (1.0 + nu))
+            # F(1,1) leaves the origin as Euler-Bernoulli bending, w = (c_0/c_s) r_g x^2,
+            # radius of gyration r_g = sqrt(1 + eta^2) / 2 of the section
+            curv_start[0] = math.sqrt(2.0 * (1.0 + nu)) * math.sqrt(1.0 + eta * eta)
     else:
         cut = pipe_cutoffs(r, eta, w_inc)[0] if eta > 0.0 else cutoffs_dimensionless(r, w_inc)
         w_start = np.concatenate([[0.0], cut])
@@ -331,7 +383,7 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
     if w_start.size == 0:  # nu = 0 below the first cutoff: only the plane-wave line
         empty = np.empty(0)
         return _Branches(r, w_max, empty, empty, empty, np.zeros(1, dtype=np.int64),
-                         all_cut), pipe_table(eta, 4.0) if eta > 0.0 else bessel_table(1.0, order)
+                         all_cut), _table(eta, order, 4.0)
     w_drop = w_max * (1.0 + 1e-12) + 1e-12
     # L(0,1) phase speed stays above ~0.8 c_R >= 0.7 c_s, so every branch has left
     # [0, w_drop] well before x_cap; reaching it is reported as a failure, not hidden.
@@ -345,9 +397,9 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
         c_plate = math.sqrt(2.0 / (1.0 - nu))  # c_0 / sqrt(1 - nu^2), over c_s
         x_cap += 2.5 * math.sqrt(math.sqrt(12.0) * w_inc / (c_plate * (1.0 - eta)))
     s_max = 1.5 * max(x_cap, w_inc) + 4.0
-    tab = pipe_table(eta, s_max) if eta > 0.0 else bessel_table(s_max, order)
+    tab = _table(eta, order, s_max)
     _, cap = _branch_estimate(r, w_max, order, eta)
-    x0, w0, s0, c0 = _split_start(r, form, w_start, slope_start, curv_start, pre, tab)
+    x0, w0, s0, c0 = _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta)
     for _ in range(6):
         if 16.0 * cap * w_start.size > MEMORY_LIMIT:
             raise TracerError(f"tracing {w_start.size} branches to omega a/c_s = {w_max:.6g} "
@@ -361,8 +413,9 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
     if status != K.STATUS_OK:
         x = xs[count - 1]
         act = W[count - 1][np.isfinite(W[count - 1])]
+        wall = _WALL_TEXT.format(eta=eta) if eta > 0.0 and order > 0 else ""
         raise TracerError(f"tracing failed: {_STATUS_TEXT.get(status, status)} at x = k a = {x:.6g}"
-                          f" (branch values w = omega a/c_s = {np.array2string(act, precision=6)})")
+                          f" (branch values w = omega a/c_s = {np.array2string(act, precision=6)}){wall}")
     nx, nw, ns, starts = [], [], [], [0]
     for b in range(w_start.size):
         bx, bw, bs, ok = K.branch_nodes(xs, W[:, b], S[:, b], int(end[b]), r, form, tab, rtol,
@@ -417,6 +470,8 @@ def mp_determinant(x, w, r, ctx=None, order: int = 0, eta: float = 0.0):
     """(D, D_x, D_w) unscaled, in the mpmath context ``ctx`` (default: mpmath's own):
     L(0,n) for ``order`` 0, F(order,n) otherwise."""
     ctx = mpmath.mp if ctx is None else ctx
+    if eta > 0.0 and order > 0:
+        return mp_pipe_f_determinant(x, w, r, eta, order, ctx)
     if eta > 0.0:
         return mp_pipe_determinant(x, w, r, eta, ctx, r == 0.5)
     x, w, r = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
@@ -511,16 +566,23 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res, form):
 NOISY_SHIFT_FACTOR = 100.0
 
 
+def pipe_noise(x, w, r, form, tab):
+    """Relative resolution in x at fixed w of a pipe's roots (x, w) (arrays)."""
+    if form >= K.FORM_PIPE_F:
+        return pipe_f_root_noise(x, w, r, tab)
+    return pipe_root_noise(x, w, r, tab, form == K.FORM_PIPE_L_NU0)
+
+
 def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apart,
-                             rtol, maxiter):
+                             rtol, maxiter, order=0):
     """Thin walls (and nu -> -1) cost the pipe's determinant digits: the rows of the two
     surfaces nearly cancel. Roots it cannot resolve to rtol are solved again in mpmath,
     in place; one that does not converge there is flagged with the reason."""
-    noise = pipe_root_noise(x, wq, r, tab, form == K.FORM_PIPE_L_NU0)
-    for i in np.flatnonzero((noise > rtol) & (x > 0.0)):
+    noise = pipe_noise(x, wq, r, form, tab)
+    for i in np.flatnonzero((noise > rtol) & (x > 0.0) & ~apart):
         dps = RESCUE_DPS + int(math.ceil(math.log10(max(noise[i], 1e-16) / 1e-16)))
         shift = max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise[i])
-        xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=1e-3 * rtol, order=0,
+        xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=1e-3 * rtol, order=order,
                                     max_shift=shift, eta=eta)
         apart[i] = True
         if ok and ri <= max(BACKWARD_TOL, rtol):
@@ -586,7 +648,8 @@ def hutchinson_a2(nu: float) -> float:
     return (1.0 + 2.0 * (1.0 + nu) / kappa) / 8.0
 
 
-def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None = None):
+def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None = None,
+             eta: float = 0.0):
     """F(1,1) at the frequencies ``wt`` below the x where the double-precision
     determinant is trusted (:func:`_f11_start`): towards the origin it loses about
     3-4 log10(1/x) digits more than elsewhere, since its P and SV fields become dependent
@@ -598,10 +661,11 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
     nu = poisson_ratio_of(r)
     c0 = math.sqrt(2.0 * (1.0 + nu))
     a2 = hutchinson_a2(nu)
-    px, pw, _ = _f11_start(r)
+    px, pw, _ = _f11_start(r, eta)
     n = wt.size
     x = np.sqrt(2.0 * wt / c0)
-    series = x <= X_SERIES_FLEXURAL
+    # Hutchinson's coefficient is the solid rod's: a pipe's F(1,1) is solved in mpmath
+    series = (x <= X_SERIES_FLEXURAL) & (eta == 0.0)
     for _ in range(2):
         x = np.where(series, np.sqrt(2.0 * wt / (c0 * (1.0 - a2 * np.minimum(x * x, 1e-10)))), x)
     slope = c0 * x * (1.0 - 2.0 * a2 * x * x)
@@ -614,10 +678,12 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
         x0 = float(np.interp(math.sqrt(wt[i]), np.sqrt(pw), px))  # x ~ sqrt(w) near 0
         if guess is not None and np.isfinite(guess[i]) and abs(guess[i] - x0) < 0.1 * x0:
             x0 = float(guess[i])
-        noise = float(_f11_noise(r, np.array([x0]), wt[i:i + 1])[0])
+        noise = float(_f11_noise(r, np.array([x0]), wt[i:i + 1], eta)[0])
         dps = max(mp_dps, RESCUE_DPS + int(max(0.0, math.log10(noise / 1e-16))) + 5)
+        if eta > 0.0:
+            dps = max(dps, _f11_dps(x0, eta))
         xi, si, ok, ri = _mp_polish(x0, float(wt[i]), r, dps, int(maxiter),
-                                    tol=1e-3 * rtol, order=1, max_shift=0.2)
+                                    tol=1e-3 * rtol, order=1, max_shift=0.2, eta=eta)
         ok = ok and ri <= max(BACKWARD_TOL, rtol)
         x[i], slope[i], conv[i], res[i] = xi, si, ok, ri
         if not ok:
@@ -653,8 +719,6 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     if torsional:
         from ._torsional import torsional_roots
         return torsional_roots(w, precision=precision, dps=dps, eta=eta)
-    if eta != 0.0 and order != 0:
-        raise ValueError("the flexural family of a pipe is not traced yet")
     if order == 0 and abs(poisson_ratio_of(r)) < NU_ZERO_TOL:
         r = 0.5
     _check_memory(r, w, order, eta)
@@ -664,7 +728,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
                        progress=progress, maxiter=maxiter)
         if order == 0:
             return _with_series(r, w, tiny, options, eta)
-        return _with_low(r, w, tiny, *_f11_low(r, w[tiny], options), options, 1)
+        return _with_low(r, w, tiny, *_f11_low(r, w[tiny], options, eta=eta), options, 1, eta)
     srt = np.argsort(w, kind="stable")
     ws = w[srt]
     w_max = float(ws[-1]) if ws[-1] > 0 else 1.0
@@ -678,8 +742,10 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
                       " iterations").astype(object)
     apart = np.zeros(x.size, dtype=bool)  # solved in mpmath already: no rescue or polish
     if eta > 0.0:
+        if order == 1:  # F(1,1) near the origin is solved apart, below
+            apart[(mode == 0) & (w[query] < _f11_start(r, eta)[1][-1])] = True
         _polish_noisy_pipe_roots(r, eta, form, tab, w[query], x, slope, conv, res, reason,
-                                 apart, rtol, int(maxiter))
+                                 apart, rtol, int(maxiter), order)
     if form in K.NU0_FORMS:
         n0 = x.size
         query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,
@@ -689,11 +755,11 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
         apart = np.concatenate([apart, np.ones(extra, dtype=bool)])  # exact: w = sqrt(2) x
     wq = w[query]
     if order == 1:  # F(1,1) where the double determinant is too noisy: solved apart
-        low = np.flatnonzero((mode == 0) & (wq < _f11_start(r)[1][-1]) & (wq > 0.0))
+        low = np.flatnonzero((mode == 0) & (wq < _f11_start(r, eta)[1][-1]) & (wq > 0.0))
         apart[low] = True
         (x[low], slope[low], conv[low], res[low],
          reason[low]) = _f11_low(r, wq[low], dict(rtol=rtol, precision=precision, dps=dps,
-                                                   maxiter=maxiter), guess=x[low])
+                                                   maxiter=maxiter), guess=x[low], eta=eta)
     too_big = conv & ~(res <= max(BACKWARD_TOL, rtol))
     conv = conv & ~too_big
     for i in np.flatnonzero(too_big):

@@ -124,8 +124,7 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="circumferential order m: 0 for longitudinal and torsional, >= 1 for "
                         "flexural (default 0, or 1 for flexural)")
     m.add_argument("--inner-radius", type=float, default=None,
-                   help="inner radius, m: a pipe with outer radius --radius (so far its "
-                        "longitudinal and torsional families)")
+                   help="inner radius, m: a pipe with outer radius --radius (every family)")
     g = c.add_argument_group("frequencies (Hz)")
     g.add_argument("--fmin", type=float, default=0.0, help="lowest frequency, Hz (default %(default)s)")
     g.add_argument("--fmax", type=float, default=300e3, help="highest frequency, Hz (default %(default)s)")

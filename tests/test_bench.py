@@ -17,7 +17,7 @@ def test_tracer_benchmark_quick(tmp_path):
     assert json.loads(out.read_text())["quick"] is True
     methods = {(r["workload"], r["method"]) for r in res["rows"]}
     assert {("W2", "plain scipy"), ("W2", "fine scan"), ("W2", "collocation"), ("W3", "tracer"),
-            ("W4", "tracer")} <= methods
+            ("W4", "tracer"), ("W5", "tracer"), ("W6", "tracer")} <= methods
     s = res["summary"]
     assert s["w2_complete"] and s["w3_complete"] and s["fine_scan_complete"]
     assert res["cold"]["import_pochhammer_s"] > 0

@@ -6,7 +6,10 @@ W1  the study's rod, L(0,1) phase and group velocity at 50-150 kHz in 10 kHz ste
 W2  nu = 0.3, every L(0,n), 1000 frequencies with omega a / c_s from 0.01 to 20;
 W3  the same for every F(1,n) (the flexural family, F(1,1) from the origin);
 W4  nu = 0.3, every L(0,n), 1000 frequencies up to omega a / c_s = 200 (timed only: its
-    reference would take minutes).
+    reference would take minutes);
+W5, W6  W2's frequencies (omega b / c_s, b the outer radius) for every L(0,n) and every
+    F(1,n) of a pipe of radius ratio PIPE_ETA (timed only; their roots are checked against
+    an independent Gazis determinant in the tests).
 
 For each tolerance ``rtol`` and for the mpmath path at several ``dps`` the table gives
 the largest error against a reference (every root polished by Newton's method in
@@ -56,6 +59,8 @@ FINE_GRID = 20_000
 #: smallest that meets COLLOCATION_TARGET on W2 is reported.
 COLLOCATION_POINTS = (24, 28, 32, 36, 40, 44, 48, 56)
 COLLOCATION_TARGET = 1e-8
+#: Radius ratio (inner / outer) of the pipe workloads W5 and W6.
+PIPE_ETA = 0.5
 
 
 def _workloads(quick: bool):
@@ -195,7 +200,7 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
             refs[name] = _reference(r, w, l01, prog, order)
     rows = []
     dps_list = MPMATH_DPS[:1] if quick else MPMATH_DPS
-    n_rows = len(loads) * (len(TOLERANCES) + len(dps_list)) + 4
+    n_rows = len(loads) * (len(TOLERANCES) + len(dps_list)) + 6
     with Progress(n_rows, "benchmark", enabled=progress) as prog:
         for name, (r, w, l01, order) in loads.items():
             ref = refs[name]
@@ -245,6 +250,13 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
                          complete=None, errors=(math.nan, math.nan, math.nan), warm_s=t,
                          runs=max(1, min(repeats, 3))))
         prog.advance()
+        for name, order in (("W5", 0), ("W6", 1)):
+            t, roots = median_warm(lambda: solve_roots(r, w, order=order, eta=PIPE_ETA), repeats)
+            rows.append(dict(workload=name, method="tracer", setting=f"rtol=1e-12, eta={PIPE_ETA:g}",
+                             roots=int(roots.x.size), complete=None,
+                             errors=(math.nan, math.nan, math.nan), warm_s=t, runs=repeats))
+            prog.advance()
+
     def pick(wl, method, setting=None):
         return next(rw for rw in rows if rw["workload"] == wl and rw["method"] == method
                     and (setting is None or rw["setting"] == setting))
@@ -254,7 +266,11 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
     summary = dict(w2_rtol1e12_warm_s=w2_12["warm_s"], w2_complete=w2_12["complete"],
                    w3_rtol1e12_warm_s=w3_12["warm_s"], w3_complete=w3_12["complete"],
                    w3_over_w2=w3_12["warm_s"] / w2_12["warm_s"],
-                   w4_warm_s=pick("W4", "tracer")["warm_s"])
+                   w4_warm_s=pick("W4", "tracer")["warm_s"],
+                   w5_pipe_l_warm_s=pick("W5", "tracer")["warm_s"],
+                   w6_pipe_f_warm_s=pick("W6", "tracer")["warm_s"])
+    summary["w5_over_w2"] = summary["w5_pipe_l_warm_s"] / w2_12["warm_s"]
+    summary["w6_over_w2"] = summary["w6_pipe_f_warm_s"] / w2_12["warm_s"]
     for key, method in (("plain_scipy", "plain scipy"), ("fine_scan", "fine scan"),
                         ("collocation", "collocation")):
         rw = pick("W2", method)
@@ -290,6 +306,9 @@ def _print_table(result, stream):
     print(f"W3 (F(1,n)): {1e3 * s['w3_rtol1e12_warm_s']:.2f} ms, {s['w3_over_w2']:.1f}x W2, all roots "
           f"found: {s['w3_complete']}; W4 (L(0,n) to omega a/c_s = 200): "
           f"{1e3 * s['w4_warm_s']:.1f} ms", file=stream)
+    print(f"pipe (eta = {PIPE_ETA:g}): W5 L(0,n) {1e3 * s['w5_pipe_l_warm_s']:.2f} ms "
+          f"({s['w5_over_w2']:.1f}x W2), "
+          f"W6 F(1,n) {1e3 * s['w6_pipe_f_warm_s']:.2f} ms ({s['w6_over_w2']:.1f}x W2)", file=stream)
     print(f"cold (new process, W2): {c['cold_compile_s']:.2f} s compiling, "
           f"{c['cold_cached_s']:.2f} s from the Numba cache; import pochhammer "
           f"{c['import_pochhammer_s']:.3f} s", file=stream)

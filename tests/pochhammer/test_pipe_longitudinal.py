@@ -188,15 +188,15 @@ def test_cli_curves_of_a_pipe(tmp_path):
     assert "L(0,4)" in text or ",4," in text
 
 
-def test_a_thin_wall_root_frequencies_at_cannot_resolve_is_refused_with_its_reason():
-    """frequencies_at does not polish: at the default rtol a thin brass pipe's L(0,1) at
-    k b = 3 is refused, naming the cause; at rtol 1e-8 it is returned, and the oracle's
-    mpmath root at that frequency is k b = 3 to that tolerance."""
+def test_a_thin_wall_root_frequencies_at_cannot_resolve_in_double_is_polished_in_mpmath():
+    """At the default rtol a thin brass pipe's L(0,1) at k b = 3 is beyond the double
+    determinant's resolution; frequencies_at solves it again in mpmath, and the oracle's
+    mpmath root at the frequency it returns is k b = 3 to 1e-11 (at rtol 1e-8 the double
+    root is returned, good to that)."""
     p = ph.Pipe(inner_radius=0.0095, outer_radius=0.01, density=8500.0, youngs_modulus=100e9,
                 poisson_ratio=0.34)
-    with pytest.raises(ph.TracerError, match="cannot resolve it to rtol=1e-12"):
-        ph.frequencies_at(p, [300.0], fmax=200e3)
-    c = ph.frequencies_at(p, [300.0], fmax=200e3, rtol=1e-8)
-    f1 = c.branch(1).frequency[0]
-    w = 2 * math.pi * f1 * p.outer_radius / p.c_s
-    assert abs(mp_root_near(3.0, w, p.speed_ratio_squared, 0.95) - 3.0) <= 1e-7 * 3.0
+    for rtol, tol in ((1e-12, 1e-11), (1e-8, 1e-7)):
+        c = ph.frequencies_at(p, [300.0], fmax=200e3, rtol=rtol)
+        f1 = c.branch(1).frequency[0]
+        w = 2 * math.pi * f1 * p.outer_radius / p.c_s
+        assert abs(mp_root_near(3.0, w, p.speed_ratio_squared, 0.95) - 3.0) <= tol * 3.0

@@ -1,0 +1,232 @@
+"""F(m,n) of a pipe against references that share no code with the tracer: Gazis's 6x6
+written out again from the displacement fields (pipe_flex_oracle: J_m/Y_m and I_m/K_m
+columns, SciPy scan and mpmath roots), the Chebyshev-collocation eigen solver (counts),
+the k = 0 factors in mpmath, Euler-Bernoulli bending of the hollow section, and reference
+cutoffs and zero-group-velocity points computed apart (nu 0.3, eta 0.5 and 0.8)."""
+
+import math
+
+import mpmath
+import numpy as np
+import pytest
+from oracles import r_of
+from pipe_flex_oracle import gazis_det, mp_gazis_det, mp_k0_factors, mp_root_near, scan_roots
+
+import pochhammer as ph
+from pochhammer._kview import frequencies_dimensionless, zgv_dimensionless
+from pochhammer._pipe_flexural import pipe_f_det, pipe_f_table
+from pochhammer._tracer import TracerError, solve_roots
+from pochhammer.bench.collocation import frequencies
+
+W = np.array([0.4, 2.5, 7.0, 13.0])
+
+
+def _x_max(w, eta):
+    # room for a thin wall's plate-like bending branch (A0: w ~ (1 - eta) x^2)
+    return max(1.6 * w + 2.0, 2.0 * math.sqrt(4.0 * w / (1.0 - eta)) + 2.0)
+
+
+def _check_against_scan(nu, eta, m, w=W):
+    r = r_of(nu)
+    roots = solve_roots(r, w, order=m, eta=eta)
+    assert roots.converged.all()
+    for i, wi in enumerate(w):
+        got = np.sort(roots.x[roots.query == i])
+        ref = scan_roots(m, wi, r, eta, _x_max(wi, eta), points=4000)
+        assert got.size == ref.size, (wi, got, ref)
+        # the oracle's double scan of a thin wall is itself good to ~1e-10 only (the
+        # mpmath test below holds the tracer to 1e-11)
+        assert np.allclose(got, ref, rtol=1e-9), (wi, got, ref)
+
+
+@pytest.mark.parametrize("nu,eta,m", [(0.3, 0.5, 1), (0.3, 0.1, 3), (-0.9, 0.5, 2), (0.49, 0.8, 1),
+                                      (0.0, 0.95, 2), (0.3, 0.95, 5)])
+def test_every_root_is_a_root_of_gazis_determinant(nu, eta, m):
+    """Same count and the same roots (1e-9) as a scan of the independent 6x6 in each
+    interval between its lines A = 0 and B = 0."""
+    _check_against_scan(nu, eta, m)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("nu", [-0.9, 0.0, 0.3, 0.49])
+@pytest.mark.parametrize("eta", [0.1, 0.5, 0.8, 0.95])
+@pytest.mark.parametrize("m", [1, 2, 5, 10])
+def test_every_root_on_the_whole_grid(nu, eta, m):
+    if nu == -0.9 and eta >= 0.8 and m == 1:
+        pytest.skip("refused: test_a_pipe_the_double_determinant_cannot_start_is_refused")
+    _check_against_scan(nu, eta, m)
+
+
+@pytest.mark.parametrize("nu,eta,m", [(0.3, 0.5, 1), (0.3, 0.97, 1), (0.3, 0.95, 2), (-0.9, 0.95, 2),
+                                      (0.49, 0.9, 3), (0.3, 0.1, 10)])
+def test_roots_equal_the_mpmath_roots_of_gazis_determinant(nu, eta, m):
+    """Each root at three frequencies against the oracle's 40-digit root next to it:
+    rtol 1e-11 (roots the double determinant cannot resolve are polished in mpmath)."""
+    r = r_of(nu)
+    roots = solve_roots(r, np.array([1.1, 4.3, 9.7]), order=m, eta=eta)
+    assert roots.converged.all()
+    for x, w in zip(roots.x, roots.w):
+        assert abs(mp_root_near(m, x, w, r, eta) - x) <= 1e-11 * x, (x, w)
+
+
+def test_the_resolution_bound_stays_above_the_actual_error():
+    """The bound that decides which roots go to mpmath (pipe_f_root_noise, VALUE_ULPS)
+    is at least 3x the actual error of the double root, thin walls included."""
+    from scipy.optimize import brentq
+
+    from pochhammer._pipe_flexural import pipe_f_root_noise
+
+    worst = math.inf
+    for nu, eta, m in [(0.3, 0.95, 2), (-0.9, 0.95, 1), (0.3, 0.99, 1), (0.3, 0.9, 3)]:
+        r = r_of(nu)
+        tab = pipe_f_table(eta, m, 40.0)
+        for w in (0.3, 2.5):
+            xs = np.linspace(1e-3, _x_max(w, eta), 3001)
+            d = np.array([pipe_f_det(x, w, r, tab)[0] for x in xs])
+            for j in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)[:3]:
+                xd = brentq(lambda x: pipe_f_det(x, w, r, tab)[0], xs[j], xs[j + 1], xtol=1e-16,
+                            rtol=8.9e-16)
+                err = abs(xd - mp_root_near(m, xd, w, r, eta)) / xd
+                if err > 1e-14:
+                    bound = pipe_f_root_noise(np.array([xd]), np.array([w]), r, tab)[0]
+                    worst = min(worst, bound / err)
+    assert worst >= 3.0, worst
+
+
+@pytest.mark.parametrize("nu,eta,m", [(0.3, 0.5, 1), (-0.5, 0.1, 2), (0.3, 0.9, 1), (0.3, 0.8, 4)])
+def test_counts_at_fixed_k_equal_the_collocation_solver(nu, eta, m):
+    r = r_of(nu)
+    x = np.array([0.05, 0.9, 2.7, 6.0])
+    q, _, w, _, conv, _, _ = frequencies_dimensionless(r, x, 16.0, order=m, eta=eta)
+    assert conv.all()
+    for i, xi in enumerate(x):
+        ref = frequencies(m, r, xi, 16.0, 60, eta=eta, family="flexural")
+        got = np.sort(w[q == i])
+        assert got.size == ref.size, (xi, got, ref)
+        # the collocation's own error (its eigenvalues w^2 carry an absolute error that
+        # grows for thin walls at small w); this test is about the counts
+        assert np.allclose(got ** 2, ref ** 2, rtol=1e-7, atol=1e-5)
+
+
+@pytest.mark.parametrize("eta,m", [(0.5, 1), (0.8, 3), (0.95, 2), (0.99, 2), (0.1, 10)])
+def test_cutoffs_are_the_zeros_of_the_k0_factors_in_mpmath(eta, m):
+    """Each cutoff is a sign change of its k = 0 factor in mpmath (the thin ring's lowest,
+    near 0.013 at eta 0.99, m = 2, included), and a coarser mpmath scan of both factors
+    finds no other zero below the third."""
+    r = r_of(0.3)
+    pipe = ph.Pipe.from_speeds(inner_radius=eta, outer_radius=1.0, density=1.0,
+                               c_p=1.0 / math.sqrt(r), c_s=1.0)
+    f, why = ph.cutoff_frequencies(pipe, 4, family="flexural", order=m, with_factors=True)
+    w = 2 * math.pi * f  # c_s = b = 1
+    assert np.all(np.diff(w) > 0)
+    for wi, name in zip(w, why):
+        j = {"axial shear": 0, "plane strain": 1}[name]
+        lo = mp_k0_factors(m, wi * (1 - 1e-9), r, eta, dps=60)[j]
+        hi = mp_k0_factors(m, wi * (1 + 1e-9), r, eta, dps=60)[j]
+        assert lo * hi < 0, (wi, name)
+    grid = np.concatenate([np.geomspace(2e-3, 0.2 * w[0], 6), np.linspace(0.2 * w[0], w[2] * (1 - 1e-6), 60)])
+    for j, factor in enumerate(("axial shear", "plane strain")):
+        v = [mp_k0_factors(m, g, r, eta, dps=60)[j] for g in grid]
+        n = sum(1 for a, b in zip(v[:-1], v[1:]) if a * b < 0)
+        assert n == sum(1 for name in why[:2] if name == factor), (factor, n, why)
+    if eta < 0.97:  # every branch starts at a cutoff (F(1,1) at the origin)
+        roots = solve_roots(r, np.array([w[-1] * 1.0001]), order=m, eta=eta)
+        start = roots.cutoffs[1:5] if m == 1 else roots.cutoffs[:4]
+        assert np.allclose(start, w, rtol=1e-14)
+
+
+def test_reference_cutoffs_and_zgv_points():
+    """Reference values computed apart (nu 0.3): F(1,n) cutoffs of eta 0.5 and 0.8 (the
+    two near-coincident ones at eta 0.8, 15.7777 and 15.9965, separated) and the ZGV
+    points of F(1,6) and F(1,9) at eta 0.5, which are double roots of the oracle."""
+    r = r_of(0.3)
+    for eta, ref in ((0.5, [1.3547, 2.9438, 6.5649, 7.4726, 11.5509, 12.7064]),
+                     (0.8, [1.1134, 2.6372, 15.7777, 15.9965])):
+        pipe = ph.Pipe.from_speeds(inner_radius=eta, outer_radius=1.0, density=1.0,
+                                   c_p=1.0 / math.sqrt(r), c_s=1.0)
+        w = 2 * math.pi * ph.cutoff_frequencies(pipe, len(ref), family="flexural", order=1)
+        assert np.allclose(w, ref, atol=6e-5), (eta, w)
+    pts = zgv_dimensionless(r, 20.0, order=1, eta=0.5)
+    assert [p[0] for p in pts] == [6, 9]
+    assert np.allclose([p[1:] for p in pts], [(3.169, 11.0716), (2.240, 18.906)], atol=6e-4)
+    for _, x, w in pts:
+        with mpmath.workdps(40):
+            d = mpmath.diff(lambda v: mp_gazis_det(1, v, w, r, 0.5), x)
+            scale = abs(mp_gazis_det(1, x * 1.01, w, r, 0.5)) / (0.01 * x)
+        assert abs(d) <= 1e-8 * scale
+        assert abs(mp_gazis_det(1, x, w, r, 0.5)) <= 1e-12 * scale * x
+
+
+@pytest.mark.parametrize("eta", [0.3, 0.8])
+def test_euler_bernoulli_limit_of_the_hollow_section(eta):
+    """F(1,1) as k -> 0: w = (c_0/c_s) r_g x^2 with r_g^2 = (1 + eta^2) / 4, the radius of
+    gyration of the hollow section; the relative remainder falls as x^2."""
+    nu = 0.3
+    r = r_of(nu)
+    c0 = math.sqrt(2 * (1 + nu))
+    rg = math.sqrt(1 + eta * eta) / 2
+    x = np.array([0.004, 0.008, 0.016])
+    q, mode, w, _, conv, _, _ = frequencies_dimensionless(r, x, 1.0, order=1, eta=eta)
+    w1 = w[mode == 1]
+    assert conv.all() and w1.size == 3
+    rem = w1 / (c0 * rg * x * x) - 1
+    assert np.all(rem < 0) and np.all(np.abs(rem) < 1e-3)
+    assert abs(rem[2] / rem[1] - 4) < 0.05 and abs(rem[1] / rem[0] - 4) < 0.05, rem
+
+
+def test_group_velocity_is_the_slope_of_the_oracle_roots():
+    r, eta, m = r_of(0.3), 0.5, 2
+    roots = solve_roots(r, np.array([6.0]), order=m, eta=eta)
+    h = 1e-5
+    for x, s in zip(roots.x, roots.slope):
+        lo = mp_root_near(m, x, 6.0 - h, r, eta)
+        hi = mp_root_near(m, x, 6.0 + h, r, eta)
+        fd = 2 * h / (hi - lo)
+        assert abs(fd - s) <= 1e-6 * abs(s), (x, s, fd)
+
+
+def test_no_spurious_root_on_the_shear_line():
+    """Gazis's plain 6x6 has a double zero on c_phase = c_s (B = 0); the tracer's form does
+    not: it is finite, continuous through B = 0 and has no zero there, where the oracle's
+    double-precision scan (open intervals) has none either."""
+    r, eta, m = r_of(0.3), 0.5, 1
+    tab = pipe_f_table(eta, m, 20.0)
+    for w in (3.0, 7.0, 11.0):
+        d = [pipe_f_det(w * (1 + e), w, r, tab)[0] for e in (-1e-8, 0.0, 1e-8)]
+        assert d[1] != 0 and np.sign(d[0]) == np.sign(d[1]) == np.sign(d[2])
+        # smooth: the second difference over 1e-8 is at the rounding level
+        assert abs(d[0] - 2 * d[1] + d[2]) <= 1e-9 * abs(d[1])
+        plain = [gazis_det(m, w * (1 + e), w, r, eta) for e in (-1e-3, -1e-4)]
+        assert abs(plain[1]) < 0.05 * abs(plain[0])  # the oracle's B^2: 100x smaller
+
+
+@pytest.mark.parametrize("nu,eta,m", [(-0.9, 0.8, 1), (0.3, 0.99, 1), (0.3, 0.97, 2)])
+def test_a_pipe_the_double_determinant_cannot_trace_is_refused(nu, eta, m):
+    """nu = -0.9 at eta 0.8, or walls thinner than about 0.95-0.97: near k = 0 the double
+    6x6 cannot resolve the lowest branch (F(1,1) up to k b = 8, or the ring's F(2,1) from
+    its cutoff near 0.04): refused, naming the cause (not a wrong curve)."""
+    with pytest.raises(TracerError, match="tractions at its two surfaces nearly cancel"):
+        solve_roots(r_of(nu), np.array([2.0]), order=m, eta=eta)
+
+
+def test_pipe_flexural_through_the_public_api(tmp_path):
+    pipe = ph.Pipe(inner_radius=0.025, outer_radius=0.05, density=7850.0, youngs_modulus=210e9,
+                   poisson_ratio=0.3)
+    f = np.linspace(0.0, 60e3, 61)
+    c = ph.dispersion(pipe, f, family="flexural", order=1)
+    assert c.family == "flexural" and c.order == 1 and c.branches[0].label == "F(1,1)"
+    n = len(c.branches) - 1
+    assert n >= 2
+    fc, why = ph.cutoff_frequencies(pipe, n, family="flexural", order=1, with_factors=True)
+    assert np.allclose([b.cutoff_hz for b in c.branches[1:]], fc, rtol=1e-12)
+    m = ph.modes_at(pipe, 40e3, family="flexural", order=2, precision="mpmath")
+    m2 = ph.modes_at(pipe, 40e3, family="flexural", order=2)
+    assert "F(2,1)" in m.label and np.allclose(m.wavenumber, m2.wavenumber, rtol=1e-12)
+    k = ph.frequencies_at(pipe, [10.0, 50.0], fmax=60e3, family="flexural", order=1)
+    assert k.branches[0].label == "F(1,1)"
+    from pochhammer.cli import main
+
+    out = tmp_path / "c.csv"
+    assert main(["curves", "--inner-radius", "0.025", "--radius", "0.05", "--family", "flexural",
+                 "--order", "2", "--fmax", "60e3", "--points", "16", "--csv", str(out)]) == 0
+    assert "F(2,1)" in out.read_text()
