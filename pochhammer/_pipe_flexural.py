@@ -565,12 +565,52 @@ def pipe_f_w_noise(x, w, r, tab):
     return _noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r, tab, True)
 
 
+def _lu(M):
+    """LU with partial pivoting of a square list-of-rows matrix (any number type), in
+    place: (rows, sign), or (None, 0) if a pivot is exactly zero."""
+    n = len(M)
+    sign = 1
+    for j in range(n):
+        p = max(range(j, n), key=lambda i: abs(M[i][j]))
+        if M[p][j] == 0:
+            return None, 0
+        if p != j:
+            M[j], M[p] = M[p], M[j]
+            sign = -sign
+        piv = M[j][j]
+        for i in range(j + 1, n):
+            f = M[i][j] / piv
+            M[i][j] = f
+            row, prow = M[i], M[j]
+            for k in range(j + 1, n):
+                row[k] -= f * prow[k]
+    return M, sign
+
+
+def _lu_trace(LU, perm_rows):
+    """tr(M^-1 N) from M's LU factors (N's rows permuted as M's were)."""
+    n = len(LU)
+    tr = 0
+    for j in range(n):
+        y = [perm_rows[i][j] for i in range(n)]
+        for i in range(n):  # L y = P N e_j (unit lower)
+            for k in range(i):
+                y[i] -= LU[i][k] * y[k]
+        for i in range(n - 1, -1, -1):  # U z = y
+            for k in range(i + 1, n):
+                y[i] -= LU[i][k] * y[k]
+            y[i] /= LU[i][i]
+        tr += y[j]
+    return tr
+
+
 def mp_pipe_f_determinant(x, w, r, eta, m, ctx):
     """(D, D_x, D_w) of the same equation in the mpmath context ``ctx``: the entire pair
     from its series where |c| <= PIECE_WIDTH^2, the (unscaled) Bessel pairs beyond, so
-    it is the table's function up to a positive factor. D by LU, its partials by
-    Jacobi's formula D tr(M^-1 M_x) (the Laplace expansion's 280 minors would cost ten
-    times as much); an exactly singular M falls back to the expansion."""
+    it is the table's function up to a positive factor. D by one LU, its partials by
+    Jacobi's formula D tr(M^-1 M_x) from the same factors (the Laplace expansion's 280
+    minors would cost ten times as much); an exactly singular M falls back to the
+    expansion."""
     a = ctx.mpf(eta)
     x, w, r = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
     X = x * x
@@ -581,13 +621,17 @@ def mp_pipe_f_determinant(x, w, r, eta, m, ctx):
         else:
             out += [1 if c > 0 else 2, _scaled_mp(ctx, c, a, m)]
     cols, sign = pipe_f_columns(x, w, r, ctx.mpf(m), a, *out)
-    M, Mx, Mw = (ctx.matrix([[cols[j][t][i] for j in range(6)] for i in range(6)]) for t in range(3))
-    D = ctx.det(M)
-    if D == 0:
+    M, Mx, Mw = ([[cols[j][t][i] for j in range(6)] for i in range(6)] for t in range(3))
+    # the row order LU picks: track it by factoring rows tagged with their index
+    tagged = [row + [i] for i, row in enumerate(M)]
+    LU, s = _lu([row[:] for row in tagged])
+    if LU is None:
         return laplace6(cols)
-    inv = ctx.inverse(M)
-    tx = ctx.fsum(inv[i, j] * Mx[j, i] for i in range(6) for j in range(6))
-    tw = ctx.fsum(inv[i, j] * Mw[j, i] for i in range(6) for j in range(6))
+    order = [int(row[6]) for row in LU]
+    LU = [row[:6] for row in LU]
+    D = s * ctx.fprod(LU[i][i] for i in range(6))
+    tx = _lu_trace(LU, [Mx[i] for i in order])
+    tw = _lu_trace(LU, [Mw[i] for i in order])
     return sign * D, sign * D * tx, sign * D * tw
 
 

@@ -53,7 +53,7 @@ def test_every_root_is_a_root_of_gazis_determinant(nu, eta, m):
 @pytest.mark.parametrize("m", [1, 2, 5, 10])
 def test_every_root_on_the_whole_grid(nu, eta, m):
     if nu == -0.9 and eta >= 0.8 and m == 1:
-        pytest.skip("refused: test_a_pipe_the_double_determinant_cannot_start_is_refused")
+        pytest.skip("refused: test_a_pipe_the_double_determinant_cannot_trace_is_refused")
     _check_against_scan(nu, eta, m)
 
 
