@@ -51,7 +51,8 @@ roots and D / D_w are the same on both sides.
 References
 ----------
 D. C. Gazis, J. Acoust. Soc. Am. 31 (1959) 568-578 and 579-584.
-J. L. Rose, Ultrasonic Guided Waves in Solid Media, Cambridge University Press 2014, ch. 10.
+NIST Digital Library of Mathematical Functions, 10.8.1 (the series of Y_m), 10.18
+(Nicholson's modulus M_m, decreasing in its argument).
 """
 
 from __future__ import annotations
