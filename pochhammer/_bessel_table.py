@@ -19,7 +19,7 @@ import numpy as np
 from ._determinant import bessel_set_numpy
 from ._flexural import g_set_numpy
 
-__all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval", "cheb_nodes"]
+__all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval", "cheb_nodes", "cheb_put"]
 
 #: Width of one Chebyshev piece in the Bessel argument s (dimensionless).
 PIECE_WIDTH = 2.0
@@ -38,6 +38,21 @@ def cheb_nodes(n: int):
     basis = np.cos(np.pi * np.outer(np.arange(n), k + 0.5) / n) * (2.0 / n)
     basis[0] *= 0.5
     return t, basis
+
+
+def cheb_put(tab, kind, piece, vals, basis, n_funcs, deriv_scale=None):
+    """Chebyshev coefficients of the functions ``vals`` (one row of node values each) into
+    ``tab[kind, j, piece]``; with ``deriv_scale``, those of their derivatives (times the
+    scale, the derivative's top coefficient 0) into ``tab[kind, n_funcs + j, piece]``."""
+    from numpy.polynomial import chebyshev as C
+
+    n = basis.shape[0]
+    for j, v in enumerate(vals):
+        cf = np.asarray(v, dtype=float) @ basis.T
+        tab[kind, j, piece] = cf
+        if deriv_scale is not None:
+            tab[kind, n_funcs + j, piece, :n - 1] = C.chebder(cf) * deriv_scale
+            tab[kind, n_funcs + j, piece, n - 1] = 0.0
 
 
 def bessel_table(s_max: float, order: int = 0) -> np.ndarray:

@@ -65,7 +65,7 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
-from ._bessel_table import CHEB_DEGREE, PIECE_WIDTH, _clenshaw, cheb_nodes
+from ._bessel_table import CHEB_DEGREE, PIECE_WIDTH, _clenshaw, cheb_nodes, cheb_put
 from ._pipe_longitudinal import _det4, _perm4
 
 __all__ = ["pipe_f_table", "pipe_f_det", "combine_pipe_f", "mp_pipe_f_determinant",
@@ -242,7 +242,6 @@ def _central_width():
 @functools.lru_cache(maxsize=64)
 def _pipe_f_table(eta: float, m: int, pieces: int) -> np.ndarray:
     import mpmath
-    from numpy.polynomial import chebyshev as C
 
     n = CHEB_DEGREE + 1
     t, basis = cheb_nodes(n)
@@ -251,12 +250,7 @@ def _pipe_f_table(eta: float, m: int, pieces: int) -> np.ndarray:
     tab[0, _HEADER, 0, 1] = m
 
     def put(kind, piece, vals, deriv_scale):
-        for j, v in enumerate(vals):
-            cf = np.asarray(v, dtype=float) @ basis.T
-            tab[kind, j, piece] = cf
-            d = C.chebder(cf) * deriv_scale
-            tab[kind, 8 + j, piece, :n - 1] = d
-            tab[kind, 8 + j, piece, n - 1] = 0.0
+        cheb_put(tab, kind, piece, vals, basis, 8, deriv_scale)
 
     ctx = mpmath.MPContext()
     ctx.dps = TABLE_DPS

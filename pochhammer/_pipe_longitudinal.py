@@ -49,7 +49,7 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
-from ._bessel_table import CHEB_DEGREE, PIECE_WIDTH, _clenshaw, cheb_nodes
+from ._bessel_table import CHEB_DEGREE, PIECE_WIDTH, _clenshaw, cheb_nodes, cheb_put
 
 __all__ = ["SWITCH_TH", "pipe_table", "pipe_det", "mp_pipe_determinant", "pipe_cutoffs",
            "combine_pipe_l"]
@@ -142,7 +142,6 @@ def switch_piece(eta: float) -> int:
 @functools.lru_cache(maxsize=32)
 def _pipe_table(eta: float, pieces: int) -> np.ndarray:
     import mpmath
-    from numpy.polynomial import chebyshev as C
 
     n = CHEB_DEGREE + 1
     t, basis = cheb_nodes(n)
@@ -152,13 +151,7 @@ def _pipe_table(eta: float, pieces: int) -> np.ndarray:
     tab[0, _HEADER, 0, 1] = sw
 
     def put(kind, piece, vals, deriv_scale):
-        for j, v in enumerate(vals):
-            cf = np.asarray(v, dtype=float) @ basis.T
-            tab[kind, j, piece] = cf
-            if deriv_scale is not None:
-                d = C.chebder(cf) * deriv_scale
-                tab[kind, 4 + j, piece, :n - 1] = d
-                tab[kind, 4 + j, piece, n - 1] = 0.0
+        cheb_put(tab, kind, piece, vals, basis, 4, deriv_scale)
 
     # central piece: c in [-W^2, W^2], Chebyshev in c, mpmath values
     ctx = mpmath.MPContext()

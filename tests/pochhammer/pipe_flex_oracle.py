@@ -109,20 +109,9 @@ def mp_root_near_w(m, x, w0, ratio, eta, dps=40):
 def scan_roots(m, w, ratio, eta, x_max, points=6000):
     """Every real x in (0, x_max) with D = 0 at fixed w: sign changes of the double scan
     in each open interval between the lines A = 0, B = 0, refined by bisection."""
-    from scipy.optimize import brentq
+    from pipe_oracle import scan_between_lines
 
-    breaks = sorted({0.0, w * math.sqrt(ratio), w, x_max})
-    out = []
-    for lo, hi in zip(breaks[:-1], breaks[1:]):
-        if hi - lo < 1e-9:
-            continue
-        pad = 1e-7 * max(1.0, hi)
-        xs = np.linspace(lo + pad, hi - pad, max(60, int(points * (hi - lo) / x_max)))
-        d = np.array([gazis_det(m, x, w, ratio, eta) for x in xs])
-        for i in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0):
-            out.append(brentq(lambda x: gazis_det(m, x, w, ratio, eta), xs[i], xs[i + 1],
-                              xtol=1e-14, rtol=1e-14))
-    return np.array(out)
+    return scan_between_lines(lambda x: gazis_det(m, x, w, ratio, eta), w, ratio, x_max, points)
 
 
 def mp_k0_factors(m, w, ratio, eta, dps=30):

@@ -122,9 +122,10 @@ def mp_root_near(x0, w, ratio, eta, dps=40):
                                      tol=mpmath.mpf(10) ** (-2 * dps // 3)))
 
 
-def scan_roots(w, ratio, eta, x_max, points=20_000):
-    """Every real x in (0, x_max) with D = 0 at fixed w: sign changes of the double scan
-    in each open interval between the lines A = 0, B = 0, refined by bisection."""
+def scan_between_lines(det, w, ratio, x_max, points):
+    """Every real x in (0, x_max) with det(x) = 0 at fixed w: sign changes of a scan in
+    each open interval between the lines A = 0 (x = w sqrt(ratio)) and B = 0 (x = w),
+    where the printed determinants change form, refined by bisection."""
     from scipy.optimize import brentq
 
     breaks = sorted({0.0, w * math.sqrt(ratio), w, x_max})
@@ -134,11 +135,15 @@ def scan_roots(w, ratio, eta, x_max, points=20_000):
             continue
         pad = 1e-7 * max(1.0, hi)
         xs = np.linspace(lo + pad, hi - pad, max(50, int(points * (hi - lo) / x_max)))
-        d = np.array([gazis_det(x, w, ratio, eta) for x in xs])
+        d = np.array([det(x) for x in xs])
         for i in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0):
-            out.append(brentq(gazis_det, xs[i], xs[i + 1], args=(w, ratio, eta), xtol=1e-14,
-                              rtol=1e-14))
+            out.append(brentq(det, xs[i], xs[i + 1], xtol=1e-14, rtol=1e-14))
     return np.array(out)
+
+
+def scan_roots(w, ratio, eta, x_max, points=20_000):
+    """Every real x in (0, x_max) with D = 0 at fixed w (see :func:`scan_between_lines`)."""
+    return scan_between_lines(lambda x: gazis_det(x, w, ratio, eta), w, ratio, x_max, points)
 
 
 def mp_k0_radial_factor(w, ratio, eta, dps=30):
