@@ -216,7 +216,8 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
     Raises
     ------
     ValueError
-        Bad parameters; a Pipe (its mode shapes are not available yet).
+        Bad parameters; a Pipe's longitudinal or flexural family (their excitation is
+        not available yet, though their mode shapes are).
     TracerError
         A root that did not converge, or whose power and group velocity disagree in sign.
     """
@@ -231,8 +232,8 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
     pipe = isinstance(rod, Pipe)
     if not (isinstance(rod, Rod) or (pipe and family == "torsional")):
         raise ValueError(f"rod={rod!r} must be a pochhammer.Rod, or a pochhammer.Pipe for the "
-                         "torsional family (the mode shapes of a pipe's other families are not "
-                         "available yet)")
+                         "torsional family (the excitation of a pipe's longitudinal and flexural "
+                         "modes is not available yet; their mode shapes are)")
     family, order = _check_load_family(family, order)
     a, cs, mu = rod.radius, rod.c_s, rod.shear_modulus
     eta = rod.radius_ratio if pipe else 0.0

@@ -33,6 +33,12 @@ def spell_label(family: str, order: int, n) -> str:
     return f"{_LETTER[family]}({order},{n})"
 
 
+#: A pipe's L(0,n) or F(m,n) mode shape (double precision) is refused when its surface
+#: traction exceeds this fraction of its largest stress (measured: 1e-16 to 1e-13, and
+#: 5e-11 for F(1,1) at omega b / c_s = 0.001, where its fields tend to one rigid motion).
+PIPE_SHAPE_TRACTION_TOL = 1e-8
+
+
 @dataclass(frozen=True)
 class ModeSet:
     """Every propagating mode of one family at one frequency, ordered by wavenumber.
@@ -86,9 +92,6 @@ class ModeSet:
         if self.rod is None:
             raise ValueError("this ModeSet has no rod; make it with pochhammer.modes_at")
         rod = self.rod
-        if hasattr(rod, "inner_radius") and self.family != "torsional":
-            raise ValueError(f"mode shapes of a Pipe's {self.family} modes are not available yet "
-                             "(its torsional ones are)")
         return i, rod, self.wavenumber[i] * rod.radius, 2 * math.pi * self.frequency * rod.radius / rod.c_s
 
     def mode_shape(self, i: int, r=None):
@@ -98,8 +101,10 @@ class ModeSet:
         ``r``: radii, m, in [0, a] (default 201 points from the axis to the surface);
         for a pipe in [inner, outer] radius (default 201 points across the wall).
         The profile is built from the null vector of the traction matrix at the root
-        (see :mod:`pochhammer._shapes` for the fields and the normalisation); a pipe's
-        T(0,n) (the only pipe family traced so far) in closed form,
+        (see :mod:`pochhammer._shapes` for the fields and the normalisation; a pipe's
+        L(0,n) and F(m,n): :mod:`pochhammer._pipe_shapes`, Gazis's fields on scaled Bessel
+        pairs, in double precision, refused if its surface traction exceeds
+        PIPE_SHAPE_TRACTION_TOL of its largest stress); a pipe's T(0,n) in closed form,
         u_theta = Y2(beta a) J1(beta r) - J2(beta a) Y1(beta r), or r for T(0,1).
         """
         from ._shapes import ModeShape, mode_shape_dimensionless
@@ -114,7 +119,19 @@ class ModeSet:
             where = (f"the pipe's wall ({inner!r} to {a!r} m)" if inner > 0
                      else f"the rod (radius {a!r} m)")
             raise ValueError(f"r holds {bad!r} m, outside {where}")
-        if inner > 0:  # a pipe's T(0,n): u_theta only, in closed form
+        if inner > 0 and self.family != "torsional":
+            from ._pipe_shapes import pipe_mode_shape_dimensionless
+
+            (U, V, W), st, trac = pipe_mode_shape_dimensionless(
+                self.order, x, w, rod.speed_ratio_squared, rod.radius_ratio, rr / a)
+            if not trac <= PIPE_SHAPE_TRACTION_TOL:
+                from ._tracer import TracerError
+
+                raise TracerError(f"the mode shape of {self.label[i]} at {self.frequency:.6g} Hz leaves a "
+                                  f"surface traction of {trac:.2g} of its largest stress (above "
+                                  f"PIPE_SHAPE_TRACTION_TOL = {PIPE_SHAPE_TRACTION_TOL:g}): the double-"
+                                  "precision fields cannot resolve it (a root very near k = 0)")
+        elif inner > 0:  # a pipe's T(0,n): u_theta only, in closed form
             from ._pipe import torsional_shape_dimensionless
 
             eta = rod.radius_ratio
@@ -146,7 +163,12 @@ class ModeSet:
             if w == 0.0:  # omega = 0: the limit along the branch, as for group_velocity
                 out[i] = self.group_velocity[i]
                 continue
-            if hasattr(rod, "inner_radius"):
+            if hasattr(rod, "inner_radius") and self.family != "torsional":
+                from ._pipe_shapes import pipe_energy_velocity_dimensionless
+
+                ce, _ = pipe_energy_velocity_dimensionless(self.order, x, w, rod.speed_ratio_squared,
+                                                           rod.radius_ratio)
+            elif hasattr(rod, "inner_radius"):
                 from ._pipe import torsional_energy_velocity_dimensionless
 
                 ce, _ = torsional_energy_velocity_dimensionless(x, w, rod.radius_ratio)

@@ -284,7 +284,12 @@ def energy_velocity_dimensionless(family, m, x, w, ratio, *, points: int | None 
 
 
 def _energies(family, m, x, w, ratio, lam, r, wt):
-    f = _combine(family, m, x, w, lam, r, ratio)
+    return energy_ratio(_combine(family, m, x, w, lam, r, ratio), m, x, w, lam, wt)
+
+
+def energy_ratio(f, m, x, w, lam, wt):
+    """(P / (T + V), T / V) of the fields f = (U, V, W, U', V', W', (U + mV)/r,
+    (V + mU)/r, m W / r) at quadrature nodes with weights ``wt`` (of r dr)."""
     U, V, W, U1, V1, W1, UmV, VmU, mW = f
     s = _stresses(f, m, x, lam)
     # the angular factors (2 pi for m = 0, pi for every term when m >= 1) cancel in c_e

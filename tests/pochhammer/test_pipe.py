@@ -68,12 +68,8 @@ def test_torsional_dispersion_is_exact_and_t01_is_c_s():
     assert np.allclose(m.wavenumber, ph.modes_at(p, 250e3, family="torsional").wavenumber, rtol=1e-13)
 
 
-def test_what_a_pipe_cannot_do_yet_is_refused_clearly():
+def test_a_radius_outside_the_wall_is_refused_clearly():
     p = _pipe(0.5)
-    with pytest.raises(ValueError, match="mode shapes of a Pipe's flexural modes"):
-        ph.modes_at(p, 1e5, family="flexural", order=1).mode_shape(0)
-    with pytest.raises(ValueError, match="mode shapes of a Pipe's longitudinal modes"):
-        ph.modes_at(p, 1e5).mode_shape(0)
     with pytest.raises(ValueError, match="outside the pipe's wall"):
         ph.modes_at(p, 1e5, family="torsional").mode_shape(0, r=[0.0])
 

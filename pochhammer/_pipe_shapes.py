@@ -1,0 +1,141 @@
+"""Mode shapes, stresses and energy velocity of a pipe's L(0,n) and F(m,n).
+
+Units: r in outer radii b, x = k b, w = omega b / c_s, shear modulus 1; the ansatz and
+the stresses as in :mod:`pochhammer._shapes`. The fields are Gazis's (1959), each on a
+radial function F of ``F'' + F'/r + (c - m^2/r^2) F = 0`` (c = A for P, B for SV, SH):
+
+    P (F):   U = F',       V = -m F / r,     W = x F
+    SV (G):  U = x G',     V = -m x G / r,   W = -B G
+    SH (G):  U = m G / r,  V = -G',          W = 0
+
+with F, G from the exponentially scaled pairs J_m(s r) / M_m(s), Y_m(s r) / M_m(s a)
+(c = s^2 > 0; M_m Nicholson's modulus) or I_m(t r) / I_m(t), K_m(t r) / K_m(t a)
+(c = -t^2 < 0), bounded across the wall at any frequency. Near B = 0 (|B| < 1) the SV
+field of each function is replaced by [SV(G) -+ x SH(G)] / B (upper sign for the J/I
+function, lower for Y/K): at B = 0 the SV field of r^(+-m) is +-x times its SH field, so
+the plain columns would be nearly dependent there and the null vector ill-defined.
+The coefficients are the null vector (SVD, columns normalised) of the traction matrix
+(sigma_rr, sigma_rtheta, sigma_rz at r = a and b; L(0,n): sigma_rr, sigma_rz) at the
+root; the profile is normalised as the solid rod's (the largest of |U|, |V|, |W| is 1
+and positive).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._shapes import _stresses, energy_ratio, section_quadrature
+
+__all__ = ["pipe_mode_shape_dimensionless", "pipe_energy_velocity_dimensionless"]
+
+#: |B| below which the SV fields are replaced by their divided combinations with SH.
+DIVIDED_BELOW = 1.0
+#: |c| below which a field's argument is taken as +-TINY_C (the pairs' limits at c = 0
+#: are r^(+-m) and, for m = 0, 1 and ln r; the fields are continuous there).
+TINY_C = 1e-10
+
+
+def _pair(m: int, c: float, eta: float, r: np.ndarray):
+    """((F, F', F'') of the first function, (F, F', F'') of the second) at radii r."""
+    from scipy import special as sp
+
+    if abs(c) < TINY_C:
+        c = math.copysign(TINY_C, c) if c != 0 else TINY_C
+    s = math.sqrt(abs(c))
+    z = s * r
+    out = []
+    if c > 0:
+        for f, scale in ((sp.jv, math.hypot(sp.jv(m, s), sp.yv(m, s))),
+                         (sp.yv, math.hypot(sp.jv(m, s * eta), sp.yv(m, s * eta)))):
+            F = f(m, z) / scale
+            Fp = s * (f(m - 1, z) / scale - m * F / z)
+            out.append((F, Fp, -Fp / r - (c - m * m / (r * r)) * F))
+        return out
+    e1 = np.exp(s * (r - 1.0))
+    den = sp.ive(m, s)
+    F = sp.ive(m, z) / den * e1
+    Fp = s * (sp.ive(m - 1, z) / den * e1 - m * F / z)
+    out.append((F, Fp, -Fp / r - (c - m * m / (r * r)) * F))
+    e2 = np.exp(-s * (r - eta))
+    den = sp.kve(m, s * eta)
+    F = sp.kve(m, z) / den * e2
+    Fp = s * (-sp.kve(m - 1, z) / den * e2 - m * F / z)
+    out.append((F, Fp, -Fp / r - (c - m * m / (r * r)) * F))
+    return out
+
+
+def _fields(kind: str, m: int, x: float, B: float, F, r):
+    """(U, V, W, U', V', W', (U + mV)/r, (V + mU)/r, m W / r) of one field."""
+    F0, F1, F2 = F
+    if kind == "P":
+        U, U1 = F1, F2
+        V, V1 = -m * F0 / r, -m * (F1 / r - F0 / (r * r))
+        W, W1 = x * F0, x * F1
+    elif kind == "SV":
+        U, U1 = x * F1, x * F2
+        V, V1 = -m * x * F0 / r, -m * x * (F1 / r - F0 / (r * r))
+        W, W1 = -B * F0, -B * F1
+    else:  # SH
+        U, U1 = m * F0 / r, m * (F1 / r - F0 / (r * r))
+        V, V1 = -F1, -F2
+        W, W1 = 0.0 * F0, 0.0 * F0
+    return [U, V, W, U1, V1, W1, (U + m * V) / r, (V + m * U) / r, m * W / r]
+
+
+def _columns(m: int, x: float, w: float, ratio: float, eta: float, r: np.ndarray):
+    """The fields (each a list of nine arrays over r) that span the mode."""
+    A = ratio * w * w - x * x
+    B = w * w - x * x
+    pa = _pair(m, A, eta, r)
+    pb = _pair(m, B, eta, r)
+    cols = [_fields("P", m, x, B, pa[0], r), _fields("P", m, x, B, pa[1], r)]
+    sv = [_fields("SV", m, x, B, pb[0], r), _fields("SV", m, x, B, pb[1], r)]
+    if m == 0:
+        return cols + sv
+    sh = [_fields("SH", m, x, B, pb[0], r), _fields("SH", m, x, B, pb[1], r)]
+    if abs(B) < DIVIDED_BELOW:
+        Bd = B if abs(B) >= TINY_C else math.copysign(TINY_C, B) if B else TINY_C  # as in _pair
+        sv = [[(a - sgn * x * b) / Bd for a, b in zip(sv[j], sh[j])] for j, sgn in ((0, 1.0), (1, -1.0))]
+    return cols + sv + sh
+
+
+def _combine(m, x, w, ratio, eta, r):
+    """The mode's nine field arrays at radii r (the last two entries of r: eta and 1)."""
+    lam = 1.0 / ratio - 2.0
+    cols = _columns(m, x, w, ratio, eta, r)
+    rows = ("rr", "rz") if m == 0 else ("rr", "rt", "rz")
+    st = [_stresses(f, m, x, lam) for f in cols]
+    M = np.array([[s[row][k] for s in st] for k in (-2, -1) for row in rows], dtype=float)
+    norm = np.linalg.norm(M, axis=0)
+    norm[norm == 0] = 1.0
+    _, _, vt = np.linalg.svd(M / norm)
+    coef = vt[-1] / norm
+    return [sum(c * f[i] for c, f in zip(coef, cols)) for i in range(9)], lam, rows
+
+
+def pipe_mode_shape_dimensionless(m: int, x: float, w: float, ratio: float, eta: float, r):
+    """(U, V, W), the six stresses and the surface traction residual (the largest
+    traction on either surface over the largest stress) of a pipe's L(0,n) (m = 0) or
+    F(m,n) at the root (x, w), on radii r (outer radii)."""
+    rr = np.concatenate([np.asarray(r, dtype=float), [eta, 1.0]])
+    f, lam, rows = _combine(m, x, w, ratio, eta, rr)
+    st = _stresses(f, m, x, lam)
+    U, V, W = f[0][:-2], f[1][:-2], f[2][:-2]
+    comp = np.concatenate([U, V, W])
+    big = comp[int(np.argmax(np.abs(comp)))] if comp.size else 1.0
+    trac = max(abs(st[row][k]) for row in rows for k in (-2, -1))
+    smax = max(float(np.max(np.abs(v))) for v in st.values())
+    return ([U / big, V / big, W / big], {k: v[:-2] / big for k, v in st.items()},
+            float(trac / smax) if smax else 0.0)
+
+
+def pipe_energy_velocity_dimensionless(m: int, x: float, w: float, ratio: float, eta: float,
+                                       points: int | None = None):
+    """c_e / c_s = P / (T + V) of a pipe's L(0,n) or F(m,n) by Gauss-Legendre quadrature
+    over the wall, and T / V."""
+    r, wt = section_quadrature(x, w, eta, points)
+    f, lam, _ = _combine(m, x, w, ratio, eta, np.concatenate([r, [eta, 1.0]]))
+    ce, tv = energy_ratio([v[:-2] for v in f], m, x, w, lam, wt)
+    return float(ce), float(tv)

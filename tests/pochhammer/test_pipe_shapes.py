@@ -1,0 +1,102 @@
+"""Mode shapes and energy velocity of a pipe's L(0,n) and F(m,n), checked without
+references: zero traction on both free surfaces, the Navier equations inside the wall
+(the profile differentiated spectrally, apart from the code's own derivatives), the
+energy velocity equal to the tracer's group velocity, and kinetic = potential energy."""
+
+import math
+
+import numpy as np
+import pytest
+from numpy.polynomial import chebyshev as C
+from oracles import r_of
+
+import pochhammer as ph
+from pochhammer._pipe_shapes import pipe_energy_velocity_dimensionless, pipe_mode_shape_dimensionless
+from pochhammer._tracer import solve_roots
+
+
+def _navier_residual(m, x, w, ratio, eta):
+    """Largest residual of the three Navier equations at interior points, relative to
+    their largest term, from a degree-59 Chebyshev interpolant of the profile."""
+    lam = 1.0 / ratio - 2.0
+    t = np.cos(np.pi * (np.arange(60) + 0.5) / 60)
+    r = eta + (1.0 - eta) * (t + 1.0) / 2.0
+    (U, V, W), _, _ = pipe_mode_shape_dimensionless(m, x, w, ratio, eta, r)
+    fit = [C.Chebyshev.fit(r, f, 59, domain=[eta, 1.0]) for f in (U, V, W)]
+    ri = eta + (1.0 - eta) * np.linspace(0.1, 0.9, 7)
+    (u, v, z), (u1, v1, z1), (u2, v2, z2) = ([p.deriv(k)(ri) for p in fit] for k in (0, 1, 2))
+    d = u1 + (u + m * v) / ri - x * z
+    d1 = u2 + (u1 + m * v1) / ri - (u + m * v) / ri ** 2 - x * z1
+    terms = [
+        (u2, u1 / ri, -(m * m + 1) * u / ri ** 2, -2 * m * v / ri ** 2, -x * x * u, (lam + 1) * d1,
+         w * w * u),
+        (v2, v1 / ri, -(m * m + 1) * v / ri ** 2, -2 * m * u / ri ** 2, -x * x * v, -(lam + 1) * m * d / ri,
+         w * w * v),
+        (z2, z1 / ri, -m * m * z / ri ** 2, -x * x * z, (lam + 1) * x * d, w * w * z),
+    ]
+    res = 0.0
+    for eq in terms:
+        scale = max(np.max(np.abs(t_)) for t_ in eq)
+        if scale > 0:
+            res = max(res, float(np.max(np.abs(sum(eq)))) / scale)
+    return res
+
+
+CASES = [(0.3, 0.5, 0, 6.0), (0.3, 0.1, 0, 9.0), (0.3, 0.95, 0, 4.0), (0.3, 0.5, 1, 6.0),
+         (-0.5, 0.1, 3, 7.0), (0.3, 0.9, 2, 8.0), (0.49, 0.5, 10, 14.0), (0.3, 0.5, 1, 0.05)]
+
+
+@pytest.mark.parametrize("nu,eta,m,w", CASES)
+def test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu, eta, m, w):
+    ratio = r_of(nu)
+    roots = solve_roots(ratio, np.array([w]), order=m, eta=eta)
+    assert roots.x.size >= 1
+    for x, ww, s in zip(roots.x, roots.w, roots.slope):
+        _, _, trac = pipe_mode_shape_dimensionless(m, x, ww, ratio, eta, np.linspace(eta, 1, 5))
+        assert trac <= 1e-11, (x, trac)
+        assert _navier_residual(m, x, ww, ratio, eta) <= 1e-7, x
+        ce, tv = pipe_energy_velocity_dimensionless(m, x, ww, ratio, eta)
+        assert abs(ce - s) <= 1e-10 * max(1.0, abs(s)), (x, ce, s)
+        assert abs(tv - 1.0) <= 1e-10, (x, tv)
+
+
+@pytest.mark.parametrize("eta,m,w", [(0.5, 1, 6.0), (0.1, 4, 9.0)])
+def test_the_divided_fields_used_next_to_the_shear_line_give_the_same_mode(monkeypatch, eta, m, w):
+    """Within |B| < DIVIDED_BELOW (phase speed near c_s, where the plain SV and SH fields
+    of each radial function are nearly dependent) the SV fields are replaced by
+    [SV -+ x SH] / B. Forced everywhere, that basis gives the same free, energy-carrying
+    mode at every root as the plain one."""
+    import pochhammer._pipe_shapes as ps
+
+    ratio = r_of(0.3)
+    roots = solve_roots(ratio, np.array([w]), order=m, eta=eta)
+    r = np.linspace(eta, 1.0, 9)
+    plain = [pipe_mode_shape_dimensionless(m, x, w, ratio, eta, r)[0] for x in roots.x]
+    monkeypatch.setattr(ps, "DIVIDED_BELOW", math.inf)
+    for x, s, ref in zip(roots.x, roots.slope, plain):
+        shape, _, trac = pipe_mode_shape_dimensionless(m, x, w, ratio, eta, r)
+        ce, tv = pipe_energy_velocity_dimensionless(m, x, w, ratio, eta)
+        assert trac <= 1e-11 and abs(ce - s) <= 1e-10 and abs(tv - 1) <= 1e-10, (x, trac, ce, s)
+        assert np.allclose(np.concatenate(shape), np.concatenate(ref), atol=1e-10)
+
+
+def test_pipe_shapes_through_the_public_api(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    pipe = ph.Pipe(inner_radius=0.025, outer_radius=0.05, density=7850.0, youngs_modulus=210e9,
+                   poisson_ratio=0.3)
+    for family, order in (("longitudinal", 0), ("flexural", 2)):
+        ms = ph.modes_at(pipe, 60e3, family=family, order=order)
+        shape = ms.mode_shape(0)
+        assert shape.r[0] == pytest.approx(0.025) and shape.r[-1] == pytest.approx(0.05)
+        assert shape.traction_residual <= 1e-11
+        assert max(np.max(np.abs(shape.u_r)), np.max(np.abs(shape.u_theta)), np.max(np.abs(shape.u_z))) == 1.0
+        assert (np.max(np.abs(shape.u_theta)) > 0) == (order > 0)
+        assert np.allclose(ms.energy_velocity, ms.group_velocity, rtol=1e-9)
+        shape.plot()
+    with pytest.raises(ValueError, match="outside the pipe's wall"):
+        ms.mode_shape(0, r=[0.01])
+    with pytest.raises(ValueError, match="excitation of a pipe's longitudinal and flexural"):
+        ph.excitation(pipe, [60e3], family="flexural", order=1)
+    assert math.isfinite(ms.energy_velocity[0])
