@@ -1,4 +1,4 @@
-"""How strongly a load on a cross-section excites each guided mode of a solid rod.
+"""How strongly a load on a cross-section excites each guided mode of a rod or pipe.
 
 Normal-mode theory of a lossless waveguide (B. A. Auld, Acoustic Fields and Waves in
 Solids, vol. II, ch. 10; for rods, W. B. Fraser, J. Sound Vib. 43, 1975): a load f(r,
@@ -187,8 +187,8 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
     Parameters
     ----------
     rod : Rod or Pipe
-        A solid rod; or a pipe, for its torsional family (a torque's linear shear across
-        the wall, or a ring at the outer surface).
+        A solid rod or a pipe (for a pipe the distributed loads act across the wall; "rim"
+        is its outer surface, and "axis" does not exist).
     frequencies : array_like
         Hz, > 0, increasing (as for :func:`pochhammer.dispersion`); empty: only the
         parameters are checked.
@@ -216,8 +216,7 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
     Raises
     ------
     ValueError
-        Bad parameters; a Pipe's longitudinal or flexural family (their excitation is
-        not available yet, though their mode shapes are).
+        Bad parameters.
     TracerError
         A root that did not converge, or whose power and group velocity disagree in sign.
     """
@@ -230,10 +229,8 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
     from ._pipe import Pipe
 
     pipe = isinstance(rod, Pipe)
-    if not (isinstance(rod, Rod) or (pipe and family == "torsional")):
-        raise ValueError(f"rod={rod!r} must be a pochhammer.Rod, or a pochhammer.Pipe for the "
-                         "torsional family (the excitation of a pipe's longitudinal and flexural "
-                         "modes is not available yet; their mode shapes are)")
+    if not (isinstance(rod, Rod) or pipe):
+        raise ValueError(f"rod={rod!r} must be a pochhammer.Rod or a pochhammer.Pipe")
     family, order = _check_load_family(family, order)
     a, cs, mu = rod.radius, rod.c_s, rod.shear_modulus
     eta = rod.radius_ratio if pipe else 0.0
@@ -264,8 +261,11 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
             for i in range(b.frequency.size):
                 k, cg, f = float(b.wavenumber[i]), float(b.group_velocity[i]), float(b.frequency[i])
                 om = 2 * math.pi * f
-                if pipe:
+                if pipe and family == "torsional":
                     L, ip, U, V, W = _pipe_torsional(k * a, om * a / cs, eta, nodes, weights, r0 / a)
+                elif pipe:
+                    L, ip, U, V, W = _pipe_fields(family, order, k * a, om * a / cs,
+                                                  rod.speed_ratio_squared, eta, nodes, weights, r0 / a)
                 else:
                     L, ip, U, V, W = excitation_dimensionless(family, order, k * a, om * a / cs,
                                                               rod.speed_ratio_squared, nodes, weights,
@@ -305,6 +305,27 @@ def _pipe_torsional(x, w, eta, nodes, weights, rho0):
     load = float(np.sum(np.asarray(weights) * V[n:-1]))
     zero = np.zeros(1)
     return load, power, zero, V[-1:], zero
+
+
+def _pipe_fields(family, m, x, w, ratio, eta, nodes, weights, rho0):
+    """excitation_dimensionless for a pipe's L(0,n) or F(1,n), from its mode shape
+    (:mod:`pochhammer._pipe_shapes`), with the power integral by Gauss-Legendre
+    quadrature across the wall."""
+    from ._pipe_shapes import _combine as pipe_combine
+
+    rq, wq = section_quadrature(x, w, eta)
+    n, nn = rq.size, len(nodes)
+    r = np.concatenate([rq, np.asarray(nodes, dtype=float), [rho0, eta, 1.0]])
+    f, lam, _ = pipe_combine(m, x, w, ratio, eta, r)
+    st = _stresses(f, m, x, lam)
+    U, V, W = f[0], f[1], f[2]
+    q = slice(0, n)
+    power = float(np.sum(wq * (U[q] * st["rz"][q] + V[q] * st["tz"][q] - W[q] * st["zz"][q])))
+    ld = slice(n, n + nn)
+    comp = W[ld] if family == "longitudinal" else U[ld] - V[ld]
+    load = float(np.sum(np.asarray(weights) * comp))
+    p = slice(n + nn, n + nn + 1)
+    return load, power, U[p], V[p], W[p]
 
 
 def _check_load_family(family, order):

@@ -181,8 +181,7 @@ def multimode_response(load_history, *, dt: float, rod, distance: float,
     dt : float
         Sampling interval, s.
     rod : pochhammer.Rod or pochhammer.Pipe
-        A solid rod; or a pipe for the torsional family (the mode shapes of a pipe's
-        other families are not available yet).
+        A solid rod or a pipe (every family).
     distance : float
         z, m, from the loaded section to the sensor (> 0). Only propagating modes are
         summed: the result is the signal where the evanescent ones have died out (a few
@@ -375,7 +374,7 @@ def _static_line(rod, family, quantity, component, r0):
     """(label, transfer, group velocity) at f = 0, the bar limit; None where nothing moves
     (F(1,1) starts with c_g = 0)."""
     if family == "longitudinal":
-        A = math.pi * rod.radius ** 2
+        A = math.pi * (rod.radius ** 2 - getattr(rod, "inner_radius", 0.0) ** 2)  # a pipe's wall
         if quantity == "strain":
             return "L(0,1)", -1.0 / (2 * rod.youngs_modulus * A), rod.c_bar
         return "L(0,1)", (1.0 / (2 * rod.density * rod.c_bar * A) if component == "axial" else 0.0), rod.c_bar

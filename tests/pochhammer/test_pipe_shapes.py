@@ -97,6 +97,34 @@ def test_pipe_shapes_through_the_public_api(tmp_path):
         shape.plot()
     with pytest.raises(ValueError, match="outside the pipe's wall"):
         ms.mode_shape(0, r=[0.01])
-    with pytest.raises(ValueError, match="excitation of a pipe's longitudinal and flexural"):
-        ph.excitation(pipe, [60e3], family="flexural", order=1)
     assert math.isfinite(ms.energy_velocity[0])
+
+
+def test_an_end_force_on_a_pipe_launches_the_bar_wave_at_low_frequency():
+    """L(0,1) of a pipe at low frequency is the bar wave: a unit axial force on the end
+    of a semi-infinite pipe moves it at v = F / (rho c_0 A), so |u_z| = 1 / (omega rho
+    c_0 A), A = pi (b^2 - a^2), up to Love's O((k b)^2)."""
+    pipe = ph.Pipe(inner_radius=0.02, outer_radius=0.03, density=7850.0, youngs_modulus=210e9,
+                   poisson_ratio=0.3)
+    f = 500.0
+    e = ph.excitation(pipe, [f], family="longitudinal", load="uniform")
+    area = math.pi * (0.03 ** 2 - 0.02 ** 2)
+    expect = 1.0 / (2 * math.pi * f * pipe.density * pipe.c_bar * area)
+    assert e.label == ("L(0,1)",)
+    assert abs(e.displacement[0, 2]) == pytest.approx(expect, rel=1e-4)
+
+
+@pytest.mark.parametrize("family,order,freqs", [("longitudinal", 0, [40e3, 150e3]),
+                                                ("flexural", 1, [20e3, 150e3])])
+def test_a_pipe_with_a_pinhole_is_excited_as_the_solid_rod(family, order, freqs):
+    """A pipe of radius ratio 0.005 differs from the solid rod by O(eta^2) = 3e-5 in its
+    modes: its excitation (through the pipe's own fields and quadrature) equals the solid
+    rod's (through the rod's) to 1e-3, mode by mode."""
+    kw = dict(density=7850.0, youngs_modulus=210e9, poisson_ratio=0.3)
+    rod = ph.Rod(radius=0.01, **kw)
+    pipe = ph.Pipe(inner_radius=0.00005, outer_radius=0.01, **kw)
+    er = ph.excitation(rod, freqs, family=family, order=order)
+    ep = ph.excitation(pipe, freqs, family=family, order=order)
+    assert er.label == ep.label and np.allclose(er.frequency, ep.frequency)
+    scale = np.max(np.abs(er.displacement))
+    assert np.allclose(ep.displacement, er.displacement, rtol=1e-3, atol=1e-3 * scale)

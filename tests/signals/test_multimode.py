@@ -115,6 +115,22 @@ def test_the_bar_limit_is_the_one_dimensional_wave():
     assert 0 < np.max(np.abs(radial.total)) < 0.05 * peak
 
 
+def test_the_bar_limit_of_a_pipe_is_the_one_dimensional_wave_of_its_wall():
+    """A pipe (radius ratio 0.5) under an axial end force at k b ~ 0.06: v = F(t - z/c0) /
+    (rho c0 A) with the wall's area A = pi (b^2 - a^2); Love's dispersion (nu^2 (kb)^2
+    (1 + eta^2) / 4) moves the phase by about 1e-3 rad, so 5e-3 of the peak holds it."""
+    b = ROD.radius
+    pipe = ph.Pipe(inner_radius=0.5 * b, outer_radius=b, density=ROD.density,
+                   youngs_modulus=ROD.youngs_modulus, poisson_ratio=ROD.poisson_ratio)
+    dt, n, z, f0 = 2e-7, 6000, 0.5, 10e3
+    t, F = _burst(f0, dt, n)
+    A = math.pi * (b ** 2 - (0.5 * b) ** 2)
+    bar = sg.tone_burst(t - z / pipe.c_bar, f0) / (pipe.density * pipe.c_bar * A)
+    end = sg.multimode_response(F, dt=dt, rod=pipe, distance=z)
+    assert list(end.modes) == ["L(0,1)"]
+    assert np.max(np.abs(end.total - bar)) <= 5e-3 * np.max(np.abs(bar))
+
+
 def test_below_the_first_cutoff_it_is_the_single_mode_carried_by_propagate():
     """Below L(0,2) only L(0,1) runs: the response at z2 is the one at z1 carried
     z2 - z1 along L(0,1) by propagate (the tracer's k, and nothing else added)."""
@@ -262,8 +278,6 @@ def test_a_load_that_reaches_far_up_the_spectrum_is_refused_before_the_work():
     (dict(radius=1.0), "radius"),
     (dict(max_delay=1e-9), "max_delay"),
     (dict(load="sideways"), "load"),
-    (dict(rod=ph.Pipe(inner_radius=0.004, outer_radius=0.005, density=7850, youngs_modulus=2e11,
-                      poisson_ratio=0.3)), "Pipe"),
     (dict(rod=ph.Pipe(inner_radius=0.004, outer_radius=0.005, density=7850, youngs_modulus=2e11,
                       poisson_ratio=0.3), family="torsional", radius=0.001), "radius"),
 ])
