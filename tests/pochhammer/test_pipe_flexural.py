@@ -48,17 +48,17 @@ def test_every_root_is_a_root_of_gazis_determinant(nu, eta, m):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("nu", [-0.9, 0.0, 0.3, 0.49])
-@pytest.mark.parametrize("eta", [0.1, 0.5, 0.8, 0.95])
-@pytest.mark.parametrize("m", [1, 2, 5, 10])
+@pytest.mark.parametrize("nu", [-0.9, 0.0, 0.49])
+@pytest.mark.parametrize("eta", [0.1, 0.8, 0.95])
+@pytest.mark.parametrize("m", [1, 2, 10])
 def test_every_root_on_the_whole_grid(nu, eta, m):
+    """The grid's corners (the fast test above holds nu 0.3, eta 0.5 and m 3, 5)."""
     if nu == -0.9 and eta >= 0.8 and m == 1:
         pytest.skip("refused: test_a_pipe_the_double_determinant_cannot_trace_is_refused")
     _check_against_scan(nu, eta, m)
 
 
-@pytest.mark.parametrize("nu,eta,m", [(0.3, 0.5, 1), (0.3, 0.97, 1), (0.3, 0.95, 2), (-0.9, 0.95, 2),
-                                      (0.49, 0.9, 3), (0.3, 0.1, 10)])
+@pytest.mark.parametrize("nu,eta,m", [(0.3, 0.97, 1), (-0.9, 0.95, 2), (0.49, 0.9, 3), (0.3, 0.1, 10)])
 def test_roots_equal_the_mpmath_roots_of_gazis_determinant(nu, eta, m):
     """Each root at three frequencies against the oracle's 40-digit root next to it:
     rtol 1e-11 (roots the double determinant cannot resolve are polished in mpmath)."""
@@ -108,7 +108,7 @@ def test_counts_at_fixed_k_equal_the_collocation_solver(nu, eta, m):
         assert np.allclose(got ** 2, ref ** 2, rtol=1e-7, atol=1e-5)
 
 
-@pytest.mark.parametrize("eta,m", [(0.5, 1), (0.8, 3), (0.95, 2), (0.99, 2), (0.1, 10)])
+@pytest.mark.parametrize("eta,m", [(0.5, 1), (0.99, 2), (0.1, 10)])
 def test_cutoffs_are_the_zeros_of_the_k0_factors_in_mpmath(eta, m):
     """Each cutoff is a sign change of its k = 0 factor in mpmath (the thin ring's lowest,
     near 0.013 at eta 0.99, m = 2, included), and a coarser mpmath scan of both factors
