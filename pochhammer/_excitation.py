@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._results import check_pipe_profile
 from ._shapes import _at_root, _combine, _stresses, gauss01, section_quadrature
 
 __all__ = ["LOADS", "load_rule", "excitation_dimensionless", "excitation", "Excitation"]
@@ -264,8 +265,9 @@ def excitation(rod, frequencies, *, family: str = "longitudinal", order: int = 0
                 if pipe and family == "torsional":
                     L, ip, U, V, W = _pipe_torsional(k * a, om * a / cs, eta, nodes, weights, r0 / a)
                 elif pipe:
-                    L, ip, U, V, W = _pipe_fields(family, order, k * a, om * a / cs,
-                                                  rod.speed_ratio_squared, eta, nodes, weights, r0 / a)
+                    L, ip, U, V, W, trac = _pipe_fields(family, order, k * a, om * a / cs,
+                                                        rod.speed_ratio_squared, eta, nodes, weights, r0 / a)
+                    check_pipe_profile(b.label, f, trac)
                 else:
                     L, ip, U, V, W = excitation_dimensionless(family, order, k * a, om * a / cs,
                                                               rod.speed_ratio_squared, nodes, weights,
@@ -310,13 +312,14 @@ def _pipe_torsional(x, w, eta, nodes, weights, rho0):
 def _pipe_fields(family, m, x, w, ratio, eta, nodes, weights, rho0):
     """excitation_dimensionless for a pipe's L(0,n) or F(1,n), from its mode shape
     (:mod:`pochhammer._pipe_shapes`), with the power integral by Gauss-Legendre
-    quadrature across the wall."""
+    quadrature across the wall, and the profile's traction residual."""
     from ._pipe_shapes import _combine as pipe_combine
+    from ._pipe_shapes import _traction_residual
 
     rq, wq = section_quadrature(x, w, eta)
     n, nn = rq.size, len(nodes)
     r = np.concatenate([rq, np.asarray(nodes, dtype=float), [rho0, eta, 1.0]])
-    f, lam, _ = pipe_combine(m, x, w, ratio, eta, r)
+    f, lam, rows = pipe_combine(m, x, w, ratio, eta, r)
     st = _stresses(f, m, x, lam)
     U, V, W = f[0], f[1], f[2]
     q = slice(0, n)
@@ -325,7 +328,7 @@ def _pipe_fields(family, m, x, w, ratio, eta, nodes, weights, rho0):
     comp = W[ld] if family == "longitudinal" else U[ld] - V[ld]
     load = float(np.sum(np.asarray(weights) * comp))
     p = slice(n + nn, n + nn + 1)
-    return load, power, U[p], V[p], W[p]
+    return load, power, U[p], V[p], W[p], _traction_residual(st, rows)
 
 
 def _check_load_family(family, order):

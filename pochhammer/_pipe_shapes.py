@@ -115,6 +115,14 @@ def _combine(m, x, w, ratio, eta, r):
     return [sum(c * f[i] for c, f in zip(coef, cols)) for i in range(9)], lam, rows
 
 
+def _traction_residual(st, rows):
+    """The largest traction on either surface (the last two radii) over the largest
+    stress: 0 for an exact root, a check of the profile."""
+    trac = max(abs(st[row][k]) for row in rows for k in (-2, -1))
+    smax = max(float(np.max(np.abs(v))) for v in st.values())
+    return float(trac / smax) if smax else 0.0
+
+
 def pipe_mode_shape_dimensionless(m: int, x: float, w: float, ratio: float, eta: float, r):
     """(U, V, W), the six stresses and the surface traction residual (the largest
     traction on either surface over the largest stress) of a pipe's L(0,n) (m = 0) or
@@ -125,17 +133,15 @@ def pipe_mode_shape_dimensionless(m: int, x: float, w: float, ratio: float, eta:
     U, V, W = f[0][:-2], f[1][:-2], f[2][:-2]
     comp = np.concatenate([U, V, W])
     big = comp[int(np.argmax(np.abs(comp)))] if comp.size else 1.0
-    trac = max(abs(st[row][k]) for row in rows for k in (-2, -1))
-    smax = max(float(np.max(np.abs(v))) for v in st.values())
     return ([U / big, V / big, W / big], {k: v[:-2] / big for k, v in st.items()},
-            float(trac / smax) if smax else 0.0)
+            _traction_residual(st, rows))
 
 
 def pipe_energy_velocity_dimensionless(m: int, x: float, w: float, ratio: float, eta: float,
                                        points: int | None = None):
     """c_e / c_s = P / (T + V) of a pipe's L(0,n) or F(m,n) by Gauss-Legendre quadrature
-    over the wall, and T / V."""
+    over the wall, T / V, and the profile's traction residual (as for the mode shape)."""
     r, wt = section_quadrature(x, w, eta, points)
-    f, lam, _ = _combine(m, x, w, ratio, eta, np.concatenate([r, [eta, 1.0]]))
+    f, lam, rows = _combine(m, x, w, ratio, eta, np.concatenate([r, [eta, 1.0]]))
     ce, tv = energy_ratio([v[:-2] for v in f], m, x, w, lam, wt)
-    return float(ce), float(tv)
+    return float(ce), float(tv), _traction_residual(_stresses(f, m, x, lam), rows)

@@ -39,6 +39,18 @@ def spell_label(family: str, order: int, n) -> str:
 PIPE_SHAPE_TRACTION_TOL = 1e-8
 
 
+def check_pipe_profile(label: str, frequency: float, trac: float) -> None:
+    """Refuse a pipe's L(0,n)/F(m,n) profile whose surface traction residual exceeds
+    PIPE_SHAPE_TRACTION_TOL (its shape, energy velocity and excitation would be wrong)."""
+    if not trac <= PIPE_SHAPE_TRACTION_TOL:
+        from ._tracer import TracerError
+
+        raise TracerError(f"the profile of {label} at {frequency:.6g} Hz leaves a surface traction of "
+                          f"{trac:.2g} of its largest stress (above PIPE_SHAPE_TRACTION_TOL = "
+                          f"{PIPE_SHAPE_TRACTION_TOL:g}): the double-precision fields cannot resolve "
+                          "it (a root very near k = 0)")
+
+
 @dataclass(frozen=True)
 class ModeSet:
     """Every propagating mode of one family at one frequency, ordered by wavenumber.
@@ -124,13 +136,7 @@ class ModeSet:
 
             (U, V, W), st, trac = pipe_mode_shape_dimensionless(
                 self.order, x, w, rod.speed_ratio_squared, rod.radius_ratio, rr / a)
-            if not trac <= PIPE_SHAPE_TRACTION_TOL:
-                from ._tracer import TracerError
-
-                raise TracerError(f"the mode shape of {self.label[i]} at {self.frequency:.6g} Hz leaves a "
-                                  f"surface traction of {trac:.2g} of its largest stress (above "
-                                  f"PIPE_SHAPE_TRACTION_TOL = {PIPE_SHAPE_TRACTION_TOL:g}): the double-"
-                                  "precision fields cannot resolve it (a root very near k = 0)")
+            check_pipe_profile(self.label[i], self.frequency, trac)
         elif inner > 0:  # a pipe's T(0,n): u_theta only, in closed form
             from ._pipe import torsional_shape_dimensionless
 
@@ -166,8 +172,9 @@ class ModeSet:
             if hasattr(rod, "inner_radius") and self.family != "torsional":
                 from ._pipe_shapes import pipe_energy_velocity_dimensionless
 
-                ce, _ = pipe_energy_velocity_dimensionless(self.order, x, w, rod.speed_ratio_squared,
-                                                           rod.radius_ratio)
+                ce, _, trac = pipe_energy_velocity_dimensionless(self.order, x, w, rod.speed_ratio_squared,
+                                                                 rod.radius_ratio)
+                check_pipe_profile(self.label[i], self.frequency, trac)
             elif hasattr(rod, "inner_radius"):
                 from ._pipe import torsional_energy_velocity_dimensionless
 

@@ -55,7 +55,7 @@ def test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu
         _, _, trac = pipe_mode_shape_dimensionless(m, x, ww, ratio, eta, np.linspace(eta, 1, 5))
         assert trac <= 1e-11, (x, trac)
         assert _navier_residual(m, x, ww, ratio, eta) <= 1e-7, x
-        ce, tv = pipe_energy_velocity_dimensionless(m, x, ww, ratio, eta)
+        ce, tv, _ = pipe_energy_velocity_dimensionless(m, x, ww, ratio, eta)
         assert abs(ce - s) <= 1e-10 * max(1.0, abs(s)), (x, ce, s)
         assert abs(tv - 1.0) <= 1e-10, (x, tv)
 
@@ -75,7 +75,7 @@ def test_the_divided_fields_used_next_to_the_shear_line_give_the_same_mode(monke
     monkeypatch.setattr(ps, "DIVIDED_BELOW", math.inf)
     for x, s, ref in zip(roots.x, roots.slope, plain):
         shape, _, trac = pipe_mode_shape_dimensionless(m, x, w, ratio, eta, r)
-        ce, tv = pipe_energy_velocity_dimensionless(m, x, w, ratio, eta)
+        ce, tv, _ = pipe_energy_velocity_dimensionless(m, x, w, ratio, eta)
         assert trac <= 1e-11 and abs(ce - s) <= 1e-10 and abs(tv - 1) <= 1e-10, (x, trac, ce, s)
         assert np.allclose(np.concatenate(shape), np.concatenate(ref), atol=1e-10)
 
@@ -128,3 +128,18 @@ def test_a_pipe_with_a_pinhole_is_excited_as_the_solid_rod(family, order, freqs)
     assert er.label == ep.label and np.allclose(er.frequency, ep.frequency)
     scale = np.max(np.abs(er.displacement))
     assert np.allclose(ep.displacement, er.displacement, rtol=1e-3, atol=1e-3 * scale)
+
+
+def test_a_profile_that_misses_its_free_surfaces_is_refused_everywhere_it_is_used(monkeypatch):
+    """With the tolerance forced to 0 every profile fails the check: mode_shape,
+    energy_velocity and excitation of a pipe's L/F all refuse it, naming the cause."""
+    import pochhammer._results as res
+
+    pipe = ph.Pipe(inner_radius=0.025, outer_radius=0.05, density=7850.0, youngs_modulus=210e9,
+                   poisson_ratio=0.3)
+    ms = ph.modes_at(pipe, 60e3, family="flexural", order=1)
+    monkeypatch.setattr(res, "PIPE_SHAPE_TRACTION_TOL", 0.0)
+    for call in (lambda: ms.mode_shape(0), lambda: ms.energy_velocity,
+                 lambda: ph.excitation(pipe, [60e3], family="flexural", order=1)):
+        with pytest.raises(ph.TracerError, match="surface traction of .* PIPE_SHAPE_TRACTION_TOL"):
+            call()
