@@ -19,7 +19,8 @@ import numpy as np
 from ._determinant import bessel_set_numpy
 from ._flexural import g_set_numpy
 
-__all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval", "cheb_nodes", "cheb_put"]
+__all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval", "cheb_nodes", "cheb_put",
+           "table_frame"]
 
 #: Width of one Chebyshev piece in the Bessel argument s (dimensionless).
 PIECE_WIDTH = 2.0
@@ -53,6 +54,20 @@ def cheb_put(tab, kind, piece, vals, basis, n_funcs, deriv_scale=None):
         if deriv_scale is not None:
             tab[kind, n_funcs + j, piece, :n - 1] = C.chebder(cf) * deriv_scale
             tab[kind, n_funcs + j, piece, n - 1] = 0.0
+
+
+def table_frame(n_funcs: int, pieces: int):
+    """An empty pipe-style table (2 kinds, n_funcs functions, their derivatives, then a
+    header slot; ``pieces`` pieces), its Chebyshev nodes t, and ``put(kind, piece, vals,
+    deriv_scale)`` filling one piece by :func:`cheb_put`."""
+    n = CHEB_DEGREE + 1
+    t, basis = cheb_nodes(n)
+    tab = np.zeros((2, 2 * n_funcs + 1, pieces, n))
+
+    def put(kind, piece, vals, deriv_scale):
+        cheb_put(tab, kind, piece, vals, basis, n_funcs, deriv_scale)
+
+    return tab, t, put
 
 
 def bessel_table(s_max: float, order: int = 0) -> np.ndarray:

@@ -109,7 +109,14 @@ def excitation_dimensionless(family, m, x, w, ratio, nodes, weights, probe):
 
 
 def _integrals(family, m, x, w, ratio, lam, r, wq, weights, n, n_nodes):
-    f = _combine(family, m, x, w, lam, r, ratio)
+    return integrals_of(_combine(family, m, x, w, lam, r, ratio), family, m, x, lam, wq, weights,
+                        n, n_nodes)
+
+
+def integrals_of(f, family, m, x, lam, wq, weights, n, n_nodes, n_probe=None):
+    """(load integral, power integral, U, V, W at the probe) from a mode's fields f at
+    radii [quadrature nodes (n), load nodes (n_nodes), probe points (n_probe, default
+    the rest)]."""
     s = _stresses(f, m, x, lam)
     U, V, W = f[0], f[1], f[2]
     q = slice(0, n)
@@ -117,7 +124,7 @@ def _integrals(family, m, x, w, ratio, lam, r, wq, weights, n, n_nodes):
     ld = slice(n, n + n_nodes)
     comp = {"longitudinal": W[ld], "torsional": V[ld], "flexural": U[ld] - V[ld]}[family]
     load = np.sum(weights * comp)
-    p = slice(n + n_nodes, None)
+    p = slice(n + n_nodes, None if n_probe is None else n + n_nodes + n_probe)
     return load, power, U[p], V[p], W[p]
 
 
@@ -320,15 +327,8 @@ def _pipe_fields(family, m, x, w, ratio, eta, nodes, weights, rho0):
     n, nn = rq.size, len(nodes)
     r = np.concatenate([rq, np.asarray(nodes, dtype=float), [rho0, eta, 1.0]])
     f, lam, rows = pipe_combine(m, x, w, ratio, eta, r)
-    st = _stresses(f, m, x, lam)
-    U, V, W = f[0], f[1], f[2]
-    q = slice(0, n)
-    power = float(np.sum(wq * (U[q] * st["rz"][q] + V[q] * st["tz"][q] - W[q] * st["zz"][q])))
-    ld = slice(n, n + nn)
-    comp = W[ld] if family == "longitudinal" else U[ld] - V[ld]
-    load = float(np.sum(np.asarray(weights) * comp))
-    p = slice(n + nn, n + nn + 1)
-    return load, power, U[p], V[p], W[p], _traction_residual(st, rows)
+    load, power, U, V, W = integrals_of(f, family, m, x, lam, wq, np.asarray(weights), n, nn, 1)
+    return float(load), float(power), U, V, W, _traction_residual(_stresses(f, m, x, lam), rows)
 
 
 def _check_load_family(family, order):

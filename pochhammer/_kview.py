@@ -18,9 +18,9 @@ import numpy as np
 from . import _kernels as K
 from ._rod import poisson_ratio_of
 from ._torsional import torsional_zeros
-from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NOISY_SHIFT_FACTOR, NU_ZERO_TOL,
-                      RESCUE_DPS, RTOL, TracerError, _f11_start, _f11_start_value, _form, _mp_w,
-                      _trace, mp_determinant, pipe_noise)
+from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NOISY_SHIFT_FACTOR, NU_ZERO_TOL, RTOL,
+                      TracerError, _f11_start, _f11_start_value, _form, _mp_w, _trace,
+                      mp_determinant, noisy_dps, pipe_noise)
 
 __all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
 
@@ -101,9 +101,8 @@ def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
     q_, b_ = np.nonzero(np.isfinite(W) & ~apart & (x[:, None] > 0))
     noise = pipe_noise(x[q_], W[q_, b_], r, form, tab) * np.abs(S[q_, b_] * x[q_] / W[q_, b_])
     for q, b, nz in zip(q_[noise > rtol], b_[noise > rtol], noise[noise > rtol]):
-        dps = RESCUE_DPS + int(math.ceil(math.log10(max(nz, 1e-16) / 1e-16)))
         w0 = float(W[q, b])
-        wm, sm, ok = _mp_w(float(x[q]), w0, r, dps, order, eta=eta)
+        wm, sm, ok = _mp_w(float(x[q]), w0, r, noisy_dps(nz), order, eta=eta)
         if ok and abs(wm - w0) <= max(1e-12, NOISY_SHIFT_FACTOR * nz) * w0:
             W[q, b], S[q, b], R[q, b], C[q, b] = wm, sm, 0.0, True
             apart[q, b] = True

@@ -65,7 +65,7 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
-from ._bessel_table import CHEB_DEGREE, PIECE_WIDTH, _clenshaw, cheb_nodes, cheb_put
+from ._bessel_table import PIECE_WIDTH, _clenshaw, table_frame
 from ._pipe_longitudinal import _det4, _perm4
 
 __all__ = ["pipe_f_table", "pipe_f_det", "combine_pipe_f", "mp_pipe_f_determinant",
@@ -85,25 +85,24 @@ SERIES_TERMS = 80
 # The entire pair (Pe, Qe) from its power series (mpmath).
 
 def _series_terms(ctx, m: int, a):
-    """Terms (coef, e, p, log, k) of Pe and Qe: each is coef c^e rho^p (ln rho)^log, from
-    the k-th term of its series."""
+    """Terms (coef, e, p, log) of Pe and Qe: each is coef c^e rho^p (ln rho)^log."""
     pe = []
     mf = ctx.factorial(m)
     for k in range(SERIES_TERMS):
         pe.append((mf * (-ctx.mpf(1) / 4) ** k / (ctx.factorial(k) * ctx.factorial(m + k)) / a ** m,
-                   k, m + 2 * k, 0, k))
+                   k, m + 2 * k, 0))
     # Y_m's series (DLMF 10.8.1) times s^m, with (2/pi) ln(s/2) s^m J_m(s rho) removed,
     # then scaled by -pi a^m / ((m-1)! 2^m) so that Qe(rho; 0) = (rho/a)^-m
     scale = -ctx.pi * a ** m / (ctx.factorial(m - 1) * ctx.mpf(2) ** m)
     qe = []
     for k in range(m):
         qe.append((scale * (-1 / ctx.pi) * ctx.mpf(2) ** m * ctx.factorial(m - k - 1)
-                   / (ctx.factorial(k) * ctx.mpf(4) ** k), k, 2 * k - m, 0, 0))
+                   / (ctx.factorial(k) * ctx.mpf(4) ** k), k, 2 * k - m, 0))
     for k in range(SERIES_TERMS):
         base = (-ctx.mpf(1) / 4) ** k / (ctx.factorial(k) * ctx.factorial(m + k) * ctx.mpf(2) ** m)
-        qe.append((scale * (2 / ctx.pi) * base, m + k, m + 2 * k, 1, k))
+        qe.append((scale * (2 / ctx.pi) * base, m + k, m + 2 * k, 1))
         psi = ctx.digamma(k + 1) + ctx.digamma(m + k + 1)
-        qe.append((scale * (-1 / ctx.pi) * psi * base, m + k, m + 2 * k, 0, k))
+        qe.append((scale * (-1 / ctx.pi) * psi * base, m + k, m + 2 * k, 0))
     return pe, qe
 
 
@@ -130,7 +129,7 @@ def _polynomials(eta: float, m: int):
             lr = ctx.log(rho)
             fc = [ctx.mpf(0)] * (degree + 1)
             sc = [ctx.mpf(0)] * (degree + 1)
-            for coef, e, p, lg, _ in terms:
+            for coef, e, p, lg in terms:
                 L = lr if lg else 1
                 fc[e] += coef * rho ** p * L
                 # F' -+ m F / rho of this term: coef c^e rho^(p-1) ((p - eps_m) L + lg); zero
@@ -239,19 +238,21 @@ def _central_width():
     return PIECE_WIDTH * PIECE_WIDTH
 
 
+def _mp_field(ctx, c, a, m):
+    """(mode, 16 values) of one field at c in mpmath, by the table's rule: the entire pair
+    within |c| <= PIECE_WIDTH^2, the (unscaled) Bessel pair beyond."""
+    if abs(c) <= _central_width():
+        return [0, _entire_mp(ctx, c, a, m)]
+    return [1 if c > 0 else 2, _scaled_mp(ctx, c, a, m)]
+
+
 @functools.lru_cache(maxsize=64)
 def _pipe_f_table(eta: float, m: int, pieces: int) -> np.ndarray:
     import mpmath
 
-    n = CHEB_DEGREE + 1
-    t, basis = cheb_nodes(n)
-    tab = np.zeros((2, _HEADER + 1, pieces, n))
+    tab, t, put = table_frame(8, pieces)
     tab[0, _HEADER, 0, 0] = eta
     tab[0, _HEADER, 0, 1] = m
-
-    def put(kind, piece, vals, deriv_scale):
-        cheb_put(tab, kind, piece, vals, basis, 8, deriv_scale)
-
     ctx = mpmath.MPContext()
     ctx.dps = TABLE_DPS
     cw = _central_width()
@@ -609,12 +610,7 @@ def mp_pipe_f_determinant(x, w, r, eta, m, ctx):
     a = ctx.mpf(eta)
     x, w, r = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
     X = x * x
-    out = []
-    for c in (r * w * w - X, w * w - X):
-        if abs(c) <= _central_width():
-            out += [0, _entire_mp(ctx, c, a, m)]
-        else:
-            out += [1 if c > 0 else 2, _scaled_mp(ctx, c, a, m)]
+    out = _mp_field(ctx, r * w * w - X, a, m) + _mp_field(ctx, w * w - X, a, m)
     cols, sign = pipe_f_columns(x, w, r, ctx.mpf(m), a, *out)
     M, Mx, Mw = ([[cols[j][t][i] for j in range(6)] for i in range(6)] for t in range(3))
     # the row order LU picks: track it by factoring rows tagged with their index
@@ -691,12 +687,7 @@ def _plane_mp(w: float, r: float, eta: float, m: int, cancel: float) -> float:
     ctx = _k0_context()
     ctx.dps = 30 + int(math.ceil(max(0.0, -math.log10(max(cancel, 1e-300)))))
     a, wm, rm = ctx.mpf(eta), ctx.mpf(w), ctx.mpf(r)
-    out = []
-    for c in (rm * wm * wm, wm * wm):
-        if abs(c) <= _central_width():
-            out += [0, _entire_mp(ctx, c, a, m)]
-        else:
-            out += [1, _scaled_mp(ctx, c, a, m)]
+    out = _mp_field(ctx, rm * wm * wm, a, m) + _mp_field(ctx, wm * wm, a, m)
     return float(_k0_factors(wm, rm, ctx.mpf(m), a, *out)[1])
 
 

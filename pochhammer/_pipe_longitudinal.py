@@ -49,7 +49,7 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
-from ._bessel_table import CHEB_DEGREE, PIECE_WIDTH, _clenshaw, cheb_nodes, cheb_put
+from ._bessel_table import PIECE_WIDTH, _clenshaw, table_frame
 
 __all__ = ["SWITCH_TH", "pipe_table", "pipe_det", "mp_pipe_determinant", "pipe_cutoffs",
            "combine_pipe_l"]
@@ -143,16 +143,10 @@ def switch_piece(eta: float) -> int:
 def _pipe_table(eta: float, pieces: int) -> np.ndarray:
     import mpmath
 
-    n = CHEB_DEGREE + 1
-    t, basis = cheb_nodes(n)
-    tab = np.zeros((2, _HEADER + 1, pieces, n))
+    tab, t, put = table_frame(4, pieces)
     sw = switch_piece(eta)
     tab[0, _HEADER, 0, 0] = eta
     tab[0, _HEADER, 0, 1] = sw
-
-    def put(kind, piece, vals, deriv_scale):
-        cheb_put(tab, kind, piece, vals, basis, 4, deriv_scale)
-
     # central piece: c in [-W^2, W^2], Chebyshev in c, mpmath values
     ctx = mpmath.MPContext()
     ctx.dps = TABLE_DPS

@@ -566,6 +566,11 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res, form):
 NOISY_SHIFT_FACTOR = 100.0
 
 
+def noisy_dps(noise: float) -> int:
+    """mpmath digits for a root the double determinant resolves only to ``noise``."""
+    return RESCUE_DPS + int(math.ceil(math.log10(max(noise, 1e-16) / 1e-16)))
+
+
 def pipe_noise(x, w, r, form, tab):
     """Relative resolution in x at fixed w of a pipe's roots (x, w) (arrays)."""
     if form >= K.FORM_PIPE_F:
@@ -580,7 +585,7 @@ def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason,
     in place; one that does not converge there is flagged with the reason."""
     noise = pipe_noise(x, wq, r, form, tab)
     for i in np.flatnonzero((noise > rtol) & (x > 0.0) & ~apart):
-        dps = RESCUE_DPS + int(math.ceil(math.log10(max(noise[i], 1e-16) / 1e-16)))
+        dps = noisy_dps(noise[i])
         shift = max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise[i])
         xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=1e-3 * rtol, order=order,
                                     max_shift=shift, eta=eta)
