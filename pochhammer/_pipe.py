@@ -32,6 +32,10 @@ __all__ = ["Pipe", "MAX_RADIUS_RATIO", "torsional_pipe_zeros"]
 #: Largest inner/outer radius ratio accepted: thinner walls than 1 % of the radius are
 #: refused rather than traced with a loss of accuracy nobody has checked.
 MAX_RADIUS_RATIO = 0.99
+#: The radius-ratio check allows this many units of rounding (a ratio formed as 0.99 * b /
+#: b is 0.99 plus one ulp): the ratio is used as given, not clamped.
+RATIO_SLACK_ULPS = 4
+_EPS = 2.0 ** -52
 
 
 @dataclass(frozen=True)
@@ -73,7 +77,8 @@ class Pipe(IsotropicMaterial):
         b = require_positive("outer_radius", self.outer_radius)
         if not a < b:
             raise ValueError(f"inner_radius={a!r} m must be < outer_radius={b!r} m")
-        if not a / b <= MAX_RADIUS_RATIO:
+        # a few ulps of slack: 0.99 * b given as the inner radius divides back to 0.99 + 1 ulp
+        if not a / b <= MAX_RADIUS_RATIO * (1.0 + RATIO_SLACK_ULPS * _EPS):
             raise ValueError(f"inner_radius / outer_radius = {a / b!r} must be <= "
                              f"MAX_RADIUS_RATIO = {MAX_RADIUS_RATIO} (a wall of at least 1 % of the radius)")
         object.__setattr__(self, "inner_radius", a)

@@ -63,10 +63,14 @@ def _writable_file(option: str, path) -> None:
         raise ValueError(f"{option}={path} is a folder; give a file name")
 
 
-def _add_rod_options(p: argparse.ArgumentParser) -> None:
+def _add_rod_options(p: argparse.ArgumentParser, *, pipe: bool = False) -> None:
+    """The rod's options; ``pipe``: the command also takes --inner-radius (so --radius is
+    then the outer radius)."""
     from .knak2022 import ROD as PAPER_ROD
     g = p.add_argument_group("rod (SI units; defaults: the study's steel rod)")
-    g.add_argument("--radius", type=float, default=PAPER_ROD.radius, help="radius a, m; with --inner-radius the outer radius (default %(default)s)")
+    outer = "; with --inner-radius the outer radius" if pipe else ""
+    g.add_argument("--radius", type=float, default=PAPER_ROD.radius,
+                   help=f"radius a, m{outer} (default %(default)s)")
     g.add_argument("--density", type=float, default=PAPER_ROD.density, help="density, kg/m^3 (default %(default)s)")
     g.add_argument("--youngs-modulus", type=float, default=PAPER_ROD.youngs_modulus,
                    help="Young's modulus, Pa (default %(default)s)")
@@ -116,7 +120,7 @@ def _build_parser() -> argparse.ArgumentParser:
                        description="Trace every branch of one mode family (longitudinal L(0,n), "
                                    "torsional T(0,n) or flexural F(m,n)) at the given frequencies "
                                    "and print a summary; write CSV, JSON and a plot on request.")
-    _add_rod_options(c)
+    _add_rod_options(c, pipe=True)
     m = c.add_argument_group("modes")
     m.add_argument("--family", choices=("longitudinal", "torsional", "flexural"),
                    default="longitudinal", help="mode family (default %(default)s)")

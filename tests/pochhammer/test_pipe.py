@@ -22,6 +22,14 @@ def test_geometry_is_validated():
     with pytest.raises(ValueError, match="MAX_RADIUS_RATIO"):
         ph.Pipe(inner_radius=0.04999, outer_radius=0.05, density=1.0, youngs_modulus=1.0,
                 poisson_ratio=0.3)
+    # the limit itself, as a user forms it (0.99 * b / b is 0.99 + 1 ulp), is accepted as given
+    for outer in (0.01, 0.05, 0.3, 1.7):
+        thin = ph.Pipe(inner_radius=0.99 * outer, outer_radius=outer, density=1.0,
+                       youngs_modulus=1.0, poisson_ratio=0.3)
+        assert thin.inner_radius == 0.99 * outer
+    with pytest.raises(ValueError, match="MAX_RADIUS_RATIO"):
+        ph.Pipe(inner_radius=0.9900001, outer_radius=1.0, density=1.0, youngs_modulus=1.0,
+                poisson_ratio=0.3)
     with pytest.raises(ValueError, match="poisson_ratio"):
         ph.Pipe(inner_radius=0.01, outer_radius=0.05, density=1.0, youngs_modulus=1.0, poisson_ratio=0.5)
     with pytest.raises(ValueError, match="inner_radius"):
