@@ -54,8 +54,8 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
         cutoffs = br.cutoffs
         form = _form(r, order, eta)
         nu0 = form in K.NU0_FORMS
-        W, S, C = K.values_at_x(x, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form,
-                                tab, NEWTON_TOL, MAX_ITER)
+        W, S, C = K.family(form).values_at_x(x, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start,
+                                             r, form, tab, NEWTON_TOL, MAX_ITER)
         apart = np.zeros(W.shape, dtype=bool)
         if order == 1:
             apart[:, 0] = _f11_near_origin(r, x, W, S, C, eta)
@@ -123,8 +123,9 @@ def _f11_near_origin(r, x, W, S, C, eta=0.0):
 def _residuals(r, form, tab, x, W):
     """Backward error |D| / (|x D_x| + |w D_w|) of every finite entry (0 at x = 0)."""
     R = np.zeros_like(W)
+    det3 = K.family(form).det3
     for q, b in zip(*np.nonzero(np.isfinite(W) & (x[:, None] > 0))):
-        R[q, b] = K._backward_error(x[q], W[q, b], *K.det3(x[q], W[q, b], r, form, tab))
+        R[q, b] = K._backward_error(x[q], W[q, b], *det3(x[q], W[q, b], r, form, tab))
     if form in K.NU0_FORMS:
         R[:, 0] = 0.0  # the closed-form line
     return R

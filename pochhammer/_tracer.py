@@ -22,6 +22,7 @@ from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
 from ._pipe_flexural import (mp_pipe_f_determinant, pipe_f_cutoffs, pipe_f_root_noise, pipe_f_table,
                              pipe_f_w_noise)
 from ._pipe_longitudinal import mp_pipe_determinant, pipe_cutoffs, pipe_root_noise, pipe_table
+from ._pipe_thin import THIN_WALL_ETA, thin_root_noise, thin_table, thin_w_noise
 from ._results import spell_label
 from .progress import Progress
 from ._rod import poisson_ratio_of
@@ -152,9 +153,10 @@ class _Branches:
 def _form(r: float, order: int = 0, eta: float = 0.0) -> int:
     """The kernel's determinant: F(m,n) for order m >= 1; for L(0,n), nu = 0 exactly
     (r = 1/2) has an exact plane-wave factor that crosses every branch; L(0,n) of a pipe
-    (radius ratio ``eta`` > 0) its own."""
-    if eta > 0.0 and order > 0:
-        return K.FORM_PIPE_F + order
+    (radius ratio ``eta`` > 0) its own, and F(m,n) of a pipe Gazis's 6x6 or, from
+    THIN_WALL_ETA up, the wall's transfer matrix."""
+    if eta > 0.0 and order > 0:  # a thin wall: the transfer matrix (see _pipe_thin)
+        return (K.FORM_PIPE_THIN if eta >= THIN_WALL_ETA else K.FORM_PIPE_F) + order
     if eta > 0.0:
         return K.FORM_PIPE_L_NU0 if r == 0.5 else K.FORM_PIPE_L
     if order > 0:
@@ -186,9 +188,13 @@ F11_X_MIN_PIPE = 1e-3
 def _f11_noise(r: float, x: np.ndarray, w: np.ndarray, eta: float = 0.0) -> np.ndarray:
     """Relative change of the F(1,1) root in w that rounding its Bessel values by one
     unit (2.2e-16, eight fixed sign patterns) causes, at the roots (x, w); for a pipe
-    (``eta`` > 0) the first-order bound of its determinant (pipe_f_w_noise)."""
+    (``eta`` > 0) the first-order bound of its determinant (pipe_f_w_noise), or from
+    THIN_WALL_ETA up the transfer matrix's resolution (thin_w_noise)."""
     from ._flexural import g_set_numpy
 
+    if eta >= THIN_WALL_ETA:
+        return thin_w_noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r,
+                            thin_table(eta, 1))
     if eta > 0.0:
         return pipe_f_w_noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r,
                               pipe_f_table(eta, 1, 4.0 * F11_X_MAX))
@@ -246,6 +252,8 @@ def _f11_start(r: float, eta: float = 0.0):
     xs = (np.geomspace(1e-4, F11_X_MAX, F11_NODES) if eta == 0.0
           else np.geomspace(F11_X_MIN_PIPE, F11_X_MAX, F11_NODES_PIPE))
     ws, ss = [], []
+    target = F11_NOISE_TARGET if eta == 0.0 else F11_NOISE_TARGET_PIPE
+    run = 0  # nodes in a row whose noise is below the target
     # each guess extrapolates the local power law w ~ x^p (p = 2 at the origin, where
     # Euler-Bernoulli is exact); the digits cover the noise near the origin
     w_guess, p = 0.5 * c0 * xs[0] ** 2, 2.0
@@ -258,15 +266,17 @@ def _f11_start(r: float, eta: float = 0.0):
         ws.append(wi)
         ss.append(si)
         p = xi * si / wi
-    ws, ss = np.asarray(ws), np.asarray(ss)
-    ok = _f11_noise(r, xs, ws, eta) <= (F11_NOISE_TARGET if eta == 0.0 else F11_NOISE_TARGET_PIPE)
-    # the noise falls as about x^-3 but dips at isolated points: ask for 4 good in a row
-    good = np.flatnonzero(np.convolve(ok, np.ones(4), "valid") == 4)
-    if not good.size:
-        wall = _WALL_TEXT.format(eta=eta) if eta > 0.0 else ""
+        # the noise falls as about x^-3 but dips at isolated points: ask for 4 good in a
+        # row, and stop there (the nodes beyond are not used)
+        run = run + 1 if _f11_noise(r, np.array([xi]), np.array([wi]), eta)[0] <= target else 0
+        if run == 4:
+            break
+    if run < 4:
+        wall = _WALL_TEXT.format(eta=eta) if 0.0 < eta < THIN_WALL_ETA else ""
         raise TracerError(f"F(1,1) at nu = {nu:.6g}: the double-precision determinant is too noisy "
                           f"up to k a = {F11_X_MAX:g}{wall}")
-    keep = good[0] + 1
+    keep = len(ws) - 3  # up to the first node of the run
+    ws, ss = np.asarray(ws), np.asarray(ss)
     return (np.concatenate([[0.0], xs[:keep]]), np.concatenate([[0.0], ws[:keep]]),
             np.concatenate([[0.0], ss[:keep]]))
 
@@ -291,6 +301,7 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta=0.0):
     if not np.any(gaps <= COINCIDENT_TOL * np.maximum(1.0, w_start[1:])):
         return 0.0, w_start, slope_start, curv_start
     x = X_SPLIT
+    kern = K.family(form)
     w, s = np.empty_like(w_start), np.empty_like(w_start)
     b = 0
     while b < w_start.size:
@@ -302,7 +313,7 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta=0.0):
                 w[b], s[b] = _f11_start_value(r, x, eta)
             else:
                 guess = w_start[b] + slope_start[b] * x + 0.5 * curv_start[b] * x * x
-                w[b], ok, s[b], _ = K.newton_w(x, guess, r, form, tab, NEWTON_TOL, MAX_ITER)
+                w[b], ok, s[b], _ = kern.newton_w(x, guess, r, form, tab, NEWTON_TOL, MAX_ITER)
                 if not ok:
                     raise TracerError(f"could not start branch {b + 1} at k a = {x:g}")
         else:  # a cluster starting at one cutoff: its roots in w at x, by a scan
@@ -313,7 +324,7 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta=0.0):
             if e < w_start.size:
                 half = min(half, 0.5 * (w_start[e] - wc))
             grid = wc + half * np.linspace(-1.0, 1.0, SPLIT_POINTS)
-            d = np.array([K.det3(x, v, r, form, tab)[0] for v in grid])
+            d = np.array([kern.det3(x, v, r, form, tab)[0] for v in grid])
             idx = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
             if idx.size != e - b:
                 raise TracerError(f"{e - b} branches start at omega a/c_s = {wc:.12g} (coincident "
@@ -321,7 +332,7 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta=0.0):
                                   f"at k a = {x:g}: cannot separate them")
             for j, i in enumerate(idx):
                 guess = grid[i] - d[i] * (grid[i + 1] - grid[i]) / (d[i + 1] - d[i])
-                w[b + j], ok, s[b + j], _ = K.newton_w(x, guess, r, form, tab, NEWTON_TOL, MAX_ITER)
+                w[b + j], ok, s[b + j], _ = kern.newton_w(x, guess, r, form, tab, NEWTON_TOL, MAX_ITER)
                 if not (ok and grid[i] <= w[b + j] <= grid[i + 1]):
                     raise TracerError(f"could not start the coincident branches at omega a/c_s = {wc:.12g}")
         b = e
@@ -339,14 +350,17 @@ def _f11_start_value(r: float, x: float, eta: float = 0.0) -> tuple:
 
 
 #: Why a thin pipe's F(m,n) can fail: appended to the tracer's error.
-_WALL_TEXT = (" (a pipe of radius ratio {eta:g}: near k = 0 and at low frequency its 6x6 loses "
+_WALL_TEXT = (" (a pipe of radius ratio {eta:g}: near k = 0 and at low frequency Gazis's 6x6 loses "
               "the digits the continuation needs, as the tractions at its two surfaces nearly "
-              "cancel and its fields tend to one rigid motion; a thicker wall, radius ratio up to "
-              "about 0.95 for F(m,n), m >= 2, and 0.97 for F(1,n) at nu = 0.3, is within reach)")
+              "cancel and its fields tend to one rigid motion; from radius ratio THIN_WALL_ETA = "
+              f"{THIN_WALL_ETA:g} up a pipe's F(m,n) is traced by the wall's transfer matrix, "
+              "which does not lose them)")
 
 
 def _table(eta: float, order: int, s_max: float) -> np.ndarray:
     """The kernel's table for the form of (eta, order), covering sqrt|c| <= s_max."""
+    if eta >= THIN_WALL_ETA and order > 0:
+        return thin_table(eta, order)
     if eta > 0.0:
         return pipe_f_table(eta, order, s_max) if order > 0 else pipe_table(eta, s_max)
     return bessel_table(s_max, order)
@@ -400,11 +414,12 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
     tab = _table(eta, order, s_max)
     _, cap = _branch_estimate(r, w_max, order, eta)
     x0, w0, s0, c0 = _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta)
+    kern = K.family(form)
     for _ in range(6):
         if 16.0 * cap * w_start.size > MEMORY_LIMIT:
             raise TracerError(f"tracing {w_start.size} branches to omega a/c_s = {w_max:.6g} "
                               f"would need more than MEMORY_LIMIT = {MEMORY_LIMIT / 2**30:.3g} GiB")
-        status, count, xs, W, S, end = K.trace(
+        status, count, xs, W, S, end = kern.trace(
             r, form, x0, w0, s0, c0, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
             GAP_FRACTION, NEWTON_TOL, MAX_ITER, cap, x_cap, tab)
         if status != K.STATUS_CAPACITY:
@@ -413,13 +428,13 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
     if status != K.STATUS_OK:
         x = xs[count - 1]
         act = W[count - 1][np.isfinite(W[count - 1])]
-        wall = _WALL_TEXT.format(eta=eta) if eta > 0.0 and order > 0 else ""
+        wall = _WALL_TEXT.format(eta=eta) if 0.0 < eta < THIN_WALL_ETA and order > 0 else ""
         raise TracerError(f"tracing failed: {_STATUS_TEXT.get(status, status)} at x = k a = {x:.6g}"
                           f" (branch values w = omega a/c_s = {np.array2string(act, precision=6)}){wall}")
     nx, nw, ns, starts = [], [], [], [0]
     for b in range(w_start.size):
-        bx, bw, bs, ok = K.branch_nodes(xs, W[:, b], S[:, b], int(end[b]), r, form, tab, rtol,
-                                        NEWTON_TOL, MAX_ITER)
+        bx, bw, bs, ok = kern.branch_nodes(xs, W[:, b], S[:, b], int(end[b]), r, form, tab, rtol,
+                                           NEWTON_TOL, MAX_ITER)
         if x0 > 0.0:  # traced from X_SPLIT: the cutoff itself is the first node
             bx = np.concatenate([[0.0], bx])
             bw = np.concatenate([[w_start[b]], bw])
@@ -536,12 +551,13 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res, form):
     mode = mode + (sq2 * x < w[query]).astype(np.int64)
     xl = w / sq2
     below = np.zeros(w.size, dtype=np.int64)
+    newton_w = K.family(form).newton_w
     for b in range(br.node_start.size - 1):
         nx = br.nodes_x[br.node_start[b]:br.node_start[b + 1]]
         nw = br.nodes_w[br.node_start[b]:br.node_start[b + 1]]
         for i in np.flatnonzero(xl <= nx[-1]):  # beyond its last node a branch is above w_max
             guess = float(np.interp(xl[i], nx, nw))
-            wb, ok, _, _ = K.newton_w(xl[i], guess, br.r, form, tab, NEWTON_TOL, MAX_ITER)
+            wb, ok, _, _ = newton_w(xl[i], guess, br.r, form, tab, NEWTON_TOL, MAX_ITER)
             below[i] += (wb if ok else guess) < w[i]
     query = np.concatenate([query, np.arange(w.size)])
     mode = np.concatenate([mode, below])
@@ -573,6 +589,8 @@ def noisy_dps(noise: float) -> int:
 
 def pipe_noise(x, w, r, form, tab):
     """Relative resolution in x at fixed w of a pipe's roots (x, w) (arrays)."""
+    if form >= K.FORM_PIPE_THIN:
+        return thin_root_noise(x, w, r, tab)
     if form >= K.FORM_PIPE_F:
         return pipe_f_root_noise(x, w, r, tab)
     return pipe_root_noise(x, w, r, tab, form == K.FORM_PIPE_L_NU0)
@@ -739,9 +757,9 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     w_max = float(ws[-1]) if ws[-1] > 0 else 1.0
     br, tab = _trace(r, w_max, rtol=rtol, order=order, eta=eta)
     form = _form(r, order, eta)
-    qi, mode, x, slope, conv, res = K.solve_queries(ws, br.nodes_x, br.nodes_w, br.nodes_s,
-                                                    br.node_start, r, form, tab, rtol,
-                                                    NEWTON_TOL, int(maxiter))
+    qi, mode, x, slope, conv, res = K.family(form).solve_queries(
+        ws, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form, tab, rtol, NEWTON_TOL,
+        int(maxiter))
     query = srt[qi]
     reason = np.where(conv, "", f"Newton did not meet rtol={rtol:g} in maxiter={maxiter}"
                       " iterations").astype(object)

@@ -10,7 +10,7 @@ from oracles import eq1_complex, r_of
 from pochhammer import PAPER_ROD, determinant
 from pochhammer._bessel_table import bessel_table, table_eval
 from pochhammer._determinant import bessel_set_numpy, scaled_determinant
-from pochhammer._kernels import FORM_GENERAL, det3
+from pochhammer._kernels import FORM_GENERAL, det_rod
 
 #: Agreement of the double-precision determinant with mpmath, relative to its rounding
 #: scale (below): about 100 units of round-off of the inputs of the polynomial factors.
@@ -123,7 +123,7 @@ def test_compiled_determinant_matches_mpmath():
     tab = bessel_table(200.0)
     rng = np.random.default_rng(2)
     for x, w in rng.uniform(0.0, 90.0, size=(40, 2)):
-        got = det3(x, w, r, FORM_GENERAL, tab)
+        got = det_rod(x, w, r, FORM_GENERAL, tab)
         val, p, q = eq1_complex(x, w, r)
         logscale = scaled_determinant(x, w, r)[3]
         with mpmath.workdps(40):

@@ -53,7 +53,7 @@ def test_every_root_is_a_root_of_gazis_determinant(nu, eta, m):
 @pytest.mark.parametrize("m", [1, 2, 10])
 def test_every_root_on_the_whole_grid(nu, eta, m):
     """The grid's corners (the fast test above holds nu 0.3, eta 0.5 and m 3, 5)."""
-    if nu == -0.9 and eta >= 0.8 and m == 1:
+    if nu == -0.9 and eta == 0.8 and m == 1:
         pytest.skip("refused: test_a_pipe_the_double_determinant_cannot_trace_is_refused")
     _check_against_scan(nu, eta, m)
 
@@ -129,10 +129,13 @@ def test_cutoffs_are_the_zeros_of_the_k0_factors_in_mpmath(eta, m):
         v = [mp_k0_factors(m, g, r, eta, dps=60)[j] for g in grid]
         n = sum(1 for a, b in zip(v[:-1], v[1:]) if a * b < 0)
         assert n == sum(1 for name in why[:2] if name == factor), (factor, n, why)
-    if eta < 0.97:  # every branch starts at a cutoff (F(1,1) at the origin)
-        roots = solve_roots(r, np.array([w[-1] * 1.0001]), order=m, eta=eta)
-        start = roots.cutoffs[1:5] if m == 1 else roots.cutoffs[:4]
-        assert np.allclose(start, w, rtol=1e-14)
+    # every branch starts at a cutoff (F(1,1) at the origin); a thin ring's third cutoff is
+    # its thickness resonance (314 at eta 0.99), too far to trace: those below 20
+    low = w[w < 20.0]
+    assert low.size >= 2
+    roots = solve_roots(r, np.array([low[-1] * 1.0001]), order=m, eta=eta)
+    start = roots.cutoffs[1:] if m == 1 else roots.cutoffs
+    assert np.allclose(start[:low.size], low, rtol=1e-14)
 
 
 def test_reference_cutoffs_and_zgv_points():
@@ -157,7 +160,7 @@ def test_reference_cutoffs_and_zgv_points():
         assert abs(mp_gazis_det(1, x, w, r, 0.5)) <= 1e-12 * scale * x
 
 
-@pytest.mark.parametrize("eta", [0.3, 0.8])
+@pytest.mark.parametrize("eta", [0.3, 0.8, 0.97, 0.99])
 def test_euler_bernoulli_limit_of_the_hollow_section(eta):
     """F(1,1) as k -> 0: w = (c_0/c_s) r_g x^2 with r_g^2 = (1 + eta^2) / 4, the radius of
     gyration of the hollow section; the relative remainder falls as x^2."""
@@ -200,13 +203,12 @@ def test_no_spurious_root_on_the_shear_line():
         assert abs(plain[1]) < 0.05 * abs(plain[0])  # the oracle's B^2: 100x smaller
 
 
-@pytest.mark.parametrize("nu,eta,m", [(-0.9, 0.8, 1), (0.3, 0.99, 1), (0.3, 0.97, 2)])
-def test_a_pipe_the_double_determinant_cannot_trace_is_refused(nu, eta, m):
-    """nu = -0.9 at eta 0.8, or walls thinner than about 0.95-0.97: near k = 0 the double
-    6x6 cannot resolve the lowest branch (F(1,1) up to k b = 8, or the ring's F(2,1) from
-    its cutoff near 0.04): refused, naming the cause (not a wrong curve)."""
+def test_a_pipe_the_double_determinant_cannot_trace_is_refused():
+    """nu = -0.9 at eta 0.8 (below THIN_WALL_ETA, so Gazis's 6x6): near k = 0 it cannot
+    resolve F(1,1) up to k b = 8: refused, naming the cause (not a wrong curve). Thinner
+    walls are traced by the transfer matrix (test_pipe_thin)."""
     with pytest.raises(TracerError, match="tractions at its two surfaces nearly cancel"):
-        solve_roots(r_of(nu), np.array([2.0]), order=m, eta=eta)
+        solve_roots(r_of(-0.9), np.array([2.0]), order=1, eta=0.8)
 
 
 def test_pipe_flexural_through_the_public_api(tmp_path):

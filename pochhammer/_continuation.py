@@ -1,0 +1,428 @@
+"""The tracer's continuation and root queries, written once for every determinant.
+
+Everything here works in the dimensionless variables ``x = k a`` and
+``w = omega a / c_s`` with the material number ``r = (c_s/c_p)^2``. Kernels never
+raise: they return a status code that :mod:`pochhammer._tracer` turns into an error.
+
+The branch picture the algorithm rests on: for fixed real k the frequencies of one
+family are the eigenvalues of a self-adjoint problem of one symmetry class, so for k > 0
+they are simple and ordered, ``w_1(x) < w_2(x) < ...`` (branches avoid each other, they
+do not cross), and every branch starts at x = 0 at a cutoff of the k = 0 factorisation.
+Each branch is therefore a smooth single-valued function ``w_n(x)``; it is traced by
+continuation in x, where Newton's method in w is well conditioned even at
+zero-group-velocity points (there only dw/dx vanishes, not dD/dw).
+
+The functions that evaluate the determinant call ``det3(x, w, r, form, tab)`` -> (D, D_x,
+D_w), a global that is not defined here: :mod:`pochhammer._kernels` compiles a copy of
+them per family of determinants with ``det3`` bound to that family's (:data:`GENERIC`
+names them). The helpers that do not evaluate it are compiled once, here.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+STATUS_OK = 0
+STATUS_CAPACITY = 1       # more continuation steps were needed than storage allowed
+STATUS_STEP_UNDERFLOW = 2  # the step fell below h_min: two roots could not be told apart
+STATUS_RUNAWAY = 3        # a branch never left the frequency window
+
+#: The functions compiled per family (each evaluates det3, or calls one that does).
+GENERIC = ("newton_w", "trace", "_branch_w", "_extremum", "branch_nodes", "_solve_on_interval",
+           "solve_queries", "values_at_x")
+
+
+def det3(x, w, r, form, tab):
+    """Placeholder for the family's determinant (D, D_x, D_w): each compiled copy of the
+    :data:`GENERIC` functions has its own (:func:`pochhammer._kernels.family`)."""
+    raise NotImplementedError("the continuation runs through pochhammer._kernels.family(form)")
+
+
+#: newton_w: when the steps stall at the determinant's rounding noise (strong
+#: cancellation between its terms, as for L(0,1) at nu -> -1) without meeting ``tol``,
+#: the best iterate is still accepted if its step is below this (relative), after at
+#: least NOISE_MIN_ITER iterations (so a stall, not a short iteration cap). The
+#: continuation uses such values only as nodes; every returned root is checked again.
+NOISE_STEP = 1e-8
+NOISE_MIN_ITER = 8
+
+
+def newton_w(x, w0, r, form, tab, tol, maxit):
+    """Root in w at fixed x from w0. Returns (w, converged, dw/dx, backward error)."""
+    w = w0
+    best_w, best_step, best_s = w0, math.inf, math.nan
+    for _ in range(maxit):
+        D, Dx, Dw = det3(x, w, r, form, tab)
+        if Dw == 0.0 or not math.isfinite(D) or not math.isfinite(Dw):
+            return w, False, math.nan, math.nan
+        step = D / Dw
+        if abs(step) < best_step:
+            best_w, best_step, best_s = w, abs(step), -Dx / Dw
+        w -= step
+        if abs(step) <= tol * max(1.0, abs(w)):
+            return w, True, -Dx / Dw, abs(step) / max(abs(w), 1e-300)
+    if maxit >= NOISE_MIN_ITER and best_step <= NOISE_STEP * max(1.0, abs(best_w)):
+        return best_w, True, best_s, best_step / max(abs(best_w), 1e-300)
+    return w, False, math.nan, math.nan
+
+
+@numba.njit(cache=True)
+def _hermite(x, x0, x1, w0, w1, s0, s1):
+    """Cubic Hermite interpolant on [x0, x1] and its derivative at x."""
+    h = x1 - x0
+    t = (x - x0) / h
+    t2 = t * t
+    t3 = t2 * t
+    h00 = 2 * t3 - 3 * t2 + 1
+    h10 = t3 - 2 * t2 + t
+    h01 = -2 * t3 + 3 * t2
+    h11 = t3 - t2
+    val = h00 * w0 + h10 * h * s0 + h01 * w1 + h11 * h * s1
+    d = ((6 * t2 - 6 * t) * w0 + (3 * t2 - 4 * t + 1) * h * s0
+         + (-6 * t2 + 6 * t) * w1 + (3 * t2 - 2 * t) * h * s1) / h
+    return val, d
+
+
+def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_s, w_drop, h_init,
+          h_max, h_min, pred_tol, gap_frac, newton_tol, maxit, cap, x_cap, tab):
+    """Trace all branches together (lock-step in x) from their values at ``x_start``
+    (0: their cutoffs).
+
+    A step is accepted only when, for every active branch, Newton converged, the
+    corrector moved less than ``pred_tol`` from the (quadratic) predictor and less than
+    ``gap_frac`` of the distance to the neighbouring branches, and the branches stayed
+    strictly ordered. Otherwise the step is cut. A branch leaves the active set once it
+    and the branch below it are above ``w_drop`` and rising (branches above it are then
+    above it too); the lowest such branch stays as a guard for the one below.
+
+    Up to ``x = pre_x[-1]`` branch 0 is not solved but interpolated (cubic Hermite) from
+    the given nodes ``(pre_x, pre_w, pre_s)`` (empty: not used): F(1,1) near the origin,
+    where the double-precision determinant is too noisy, comes from mpmath.
+
+    Returns (status, count, xs, W, S, end): samples ``xs[:count]``; for branch b the
+    values ``W[:end[b], b]`` and slopes ``S[:end[b], b]`` (dw/dx).
+    """
+    nb = w_start.shape[0]
+    xs = np.empty(cap)
+    W = np.full((cap, nb), np.nan)
+    S = np.full((cap, nb), np.nan)
+    end = np.zeros(nb, dtype=np.int64)
+    curv = curv_start.copy()  # d2w/dx2 of the predictor (nonzero only for F(1,1) at the origin)
+    wpred = np.empty(nb)
+    wnew = np.empty(nb)
+    snew = np.empty(nb)
+    xs[0] = x_start
+    for b in range(nb):
+        W[0, b] = w_start[b]
+        S[0, b] = slope_start[b]
+    nact = nb
+    j = 0
+    x = x_start
+    h = h_init
+    status = STATUS_OK
+    while nact > 0:
+        if j + 1 >= cap:
+            status = STATUS_CAPACITY
+            break
+        if x > x_cap:
+            status = STATUS_RUNAWAY
+            break
+        xn = x + h
+        ok = True
+        err = 0.0
+        for b in range(nact):
+            wp = W[j, b] + S[j, b] * h + 0.5 * curv[b] * h * h
+            wpred[b] = wp
+            if b == 0 and pre_x.shape[0] > 1 and xn <= pre_x[-1]:
+                i = min(np.searchsorted(pre_x, xn) - 1, pre_x.shape[0] - 2)
+                i = max(i, 0)
+                wn, sn = _hermite(xn, pre_x[i], pre_x[i + 1], pre_w[i], pre_w[i + 1],
+                                  pre_s[i], pre_s[i + 1])
+                conv = True
+            else:
+                wn, conv, sn, _ = newton_w(xn, wp, r, form, tab, newton_tol, maxit)
+            if not conv:
+                ok = False
+                break
+            wnew[b] = wn
+            snew[b] = sn
+            err = max(err, abs(wn - wp) / pred_tol)
+        if ok:
+            for b in range(nact):
+                gap = math.inf
+                if b > 0:
+                    gap = min(gap, wnew[b] - wnew[b - 1])
+                if b < nact - 1:
+                    gap = min(gap, wnew[b + 1] - wnew[b])
+                # every branch has w > 0 for k > 0; D is even in w, so Newton can land on
+                # the mirror -w of a root (F(1,1) near the origin)
+                if gap <= 0.0 or wnew[b] <= 0.0 or abs(wnew[b] - wpred[b]) > gap_frac * gap:
+                    ok = False
+                    break
+        if not ok or err > 1.0:
+            h *= 0.5 if not ok else max(0.2, 0.9 * err ** (-1.0 / 3.0))
+            if h < h_min:
+                status = STATUS_STEP_UNDERFLOW
+                break
+            continue
+        j += 1
+        xs[j] = xn
+        for b in range(nact):
+            curv[b] = (snew[b] - S[j - 1, b]) / h
+            W[j, b] = wnew[b]
+            S[j, b] = snew[b]
+        x = xn
+        # Drop rising branches above w_drop from the top, but keep the lowest of them
+        # traced as a guard while the branch below it is still in the window: the gap test
+        # of that branch needs its upper neighbour, or at a near-crossing just above
+        # w_max it could step onto the neighbour's continuation unseen.
+        while nact > 1 and (W[j, nact - 1] > w_drop and S[j, nact - 1] > 0.0
+                            and W[j, nact - 2] > w_drop and S[j, nact - 2] > 0.0):
+            end[nact - 1] = j + 1
+            nact -= 1
+        if nact == 1 and W[j, 0] > w_drop and S[j, 0] > 0.0:
+            end[0] = j + 1
+            nact = 0
+        grow = 2.0 if err < 1e-3 else min(2.0, 0.9 * err ** (-1.0 / 3.0))
+        h = min(h_max, h * grow)
+    for b in range(nact):
+        end[b] = j + 1
+    return status, j + 1, xs, W, S, end
+
+
+def _branch_w(x, x0, x1, w0, w1, s0, s1, r, form, tab, tol, maxit):
+    """w on this branch at x: Newton in w started from the branch's Hermite interpolant."""
+    guess, _ = _hermite(x, x0, x1, w0, w1, s0, s1)
+    return newton_w(x, guess, r, form, tab, tol, maxit)
+
+
+def _extremum(x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_tol, maxit):
+    """Zero of the branch slope in (x0, x1), where s0 and s1 differ in sign (Illinois)."""
+    a, b, fa, fb = x0, x1, s0, s1
+    side = 0
+    xm = 0.5 * (a + b)
+    wm = 0.5 * (w0 + w1)
+    for _ in range(200):
+        xm = (a * fb - b * fa) / (fb - fa)
+        wm, conv, sm, _ = _branch_w(xm, x0, x1, w0, w1, s0, s1, r, form, tab, newton_tol, maxit)
+        if not conv:
+            return xm, wm, False
+        if sm == 0.0 or (b - a) <= rtol * abs(xm):
+            return xm, wm, True
+        if (sm > 0.0) == (fa > 0.0):
+            a, fa = xm, sm
+            if side == -1:
+                fb *= 0.5
+            side = -1
+        else:
+            b, fb = xm, sm
+            if side == 1:
+                fa *= 0.5
+            side = 1
+    return xm, wm, (b - a) <= 1e3 * rtol * abs(xm)
+
+
+def branch_nodes(xs, Wb, Sb, count, r, form, tab, rtol, newton_tol, maxit):
+    """Samples of one branch with its slope extrema inserted: every node-to-node
+    interval is monotone in w. Returns (x, w, s, ok)."""
+    nx = np.empty(2 * count)
+    nw = np.empty(2 * count)
+    ns = np.empty(2 * count)
+    m = 0
+    ok = True
+    for j in range(count):
+        if j > 0 and Sb[j - 1] * Sb[j] < 0.0:
+            xe, we, conv = _extremum(xs[j - 1], xs[j], Wb[j - 1], Wb[j], Sb[j - 1], Sb[j],
+                                     r, form, tab, rtol, newton_tol, maxit)
+            ok = ok and conv
+            nx[m] = xe
+            nw[m] = we
+            ns[m] = 0.0
+            m += 1
+        nx[m] = xs[j]
+        nw[m] = Wb[j]
+        ns[m] = Sb[j]
+        m += 1
+    return nx[:m], nw[:m], ns[:m], ok
+
+
+def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_tol, maxit):
+    """The root of w_branch(x) = wt in [x0, x1] (monotone there).
+
+    Fast path: Newton in x on D(x, wt) from the Hermite estimate, accepted only if it
+    stays in the interval and the branch value at the result is wt (so it cannot have
+    jumped to a neighbouring branch). Otherwise a safeguarded Newton (bisection
+    fallback) on g(x) = w_branch(x) - wt. Returns (x, dw/dx, converged, backward error).
+    """
+    if wt == w0:
+        return x0, s0, True, 0.0
+    # Hermite estimate of x: bisection-safeguarded Newton on the cubic
+    lo, hi = x0, x1
+    incr = w1 > w0
+    xg = x0 + (x1 - x0) * (wt - w0) / (w1 - w0)
+    for _ in range(30):
+        hv, hd = _hermite(xg, x0, x1, w0, w1, s0, s1)
+        if (hv < wt) == incr:
+            lo = xg
+        else:
+            hi = xg
+        xn = xg - (hv - wt) / hd if hd != 0.0 else 0.5 * (lo + hi)
+        if not (lo < xn < hi):
+            xn = 0.5 * (lo + hi)
+        if abs(xn - xg) <= 1e-3 * rtol * (x1 - x0):
+            xg = xn
+            break
+        xg = xn
+    # fast path
+    x = xg
+    xl = x  # where D, Dx, Dw were last evaluated
+    conv = False
+    step = math.inf
+    D, Dx, Dw = 0.0, 0.0, 0.0
+    for _ in range(maxit):
+        D, Dx, Dw = det3(x, wt, r, form, tab)
+        if Dx == 0.0 or not math.isfinite(D):
+            break
+        step = D / Dx
+        xl = x
+        x -= step
+        if abs(step) <= rtol * abs(x):
+            conv = True
+            break
+    span = x1 - x0
+    if conv and x0 - 1e-9 * span <= x <= x1 + 1e-9 * span:
+        # Same branch? One Newton step in w from the branch's own (Hermite) value must land
+        # on wt: from a guess that close it lands on the branch's root. If it does not,
+        # the full iteration decides (a poor guess only costs time).
+        wg, _ = _hermite(x, x0, x1, w0, w1, s0, s1)
+        Dg, _, Dwg = det3(x, wg, r, form, tab)
+        same = Dwg != 0.0 and math.isfinite(Dg) and abs(wg - Dg / Dwg - wt) <= 1e3 * newton_tol * max(1.0, wt)
+        if not same:
+            wb, c2, sb, _ = _branch_w(x, x0, x1, w0, w1, s0, s1, r, form, tab, newton_tol, maxit)
+            same = c2 and abs(wb - wt) <= 1e3 * newton_tol * max(1.0, wt)
+        if same:
+            if abs(step) > 1e-14 * abs(x):  # slope and residual at the final x
+                xl = x
+                D, Dx, Dw = det3(x, wt, r, form, tab)
+            if Dw != 0.0:  # (else at xl, within 1e-14 of x: the same to round-off)
+                return x, -Dx / Dw, True, _backward_error(xl, wt, D, Dx, Dw)
+    # robust path: safeguarded Newton on g(x) = w_branch(x) - wt
+    a, b = x0, x1
+    ga = w0 - wt
+    x = xg
+    conv = False
+    for _ in range(200):
+        wb, c2, sb, _ = _branch_w(x, x0, x1, w0, w1, s0, s1, r, form, tab, newton_tol, maxit)
+        if not c2:
+            break
+        g = wb - wt
+        if g == 0.0:
+            conv = True
+            break
+        if (g > 0.0) == (ga > 0.0):
+            a, ga = x, g
+        else:
+            b = x
+        xn = x - g / sb if sb != 0.0 else 0.5 * (a + b)
+        if not (min(a, b) < xn < max(a, b)):
+            xn = 0.5 * (a + b)
+        if abs(xn - x) <= rtol * abs(xn) or abs(b - a) <= rtol * abs(xn):
+            x = xn
+            conv = True
+            break
+        x = xn
+    D, Dx, Dw = det3(x, wt, r, form, tab)
+    if Dw == 0.0:  # underflow: no slope, so no root to report
+        return x, math.nan, False, math.inf
+    return x, -Dx / Dw, conv, _backward_error(x, wt, D, Dx, Dw)
+
+
+@numba.njit(cache=True)
+def _backward_error(x, w, D, Dx, Dw):
+    """|D| / (|x D_x| + |w D_w|): the relative change of (k, omega) that would zero D."""
+    den = abs(x * Dx) + abs(w * Dw)
+    if den == 0.0:
+        return math.inf if D != 0.0 else 0.0
+    return abs(D) / den
+
+
+@numba.njit(cache=True)
+def _query_range(wq_sorted, w0, w1):
+    """Indices [lo, hi) of the sorted queries whose root lies in a node interval.
+
+    Half-open in x: a query equal to the interval's first node value belongs to it, one
+    equal to its last node value to the next interval (so no root is counted twice).
+    """
+    if w1 > w0:
+        return (np.searchsorted(wq_sorted, w0, side="left"),
+                np.searchsorted(wq_sorted, w1, side="left"))
+    return (np.searchsorted(wq_sorted, w1, side="right"),
+            np.searchsorted(wq_sorted, w0, side="right"))
+
+
+def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab, rtol,
+                  newton_tol, maxit):
+    """All roots at the sorted frequencies ``wq_sorted`` on every branch.
+
+    Branch b owns nodes ``node_start[b]:node_start[b+1]``. Returns arrays per root:
+    (query index, branch, x, dw/dx, converged, backward error).
+    """
+    nb = node_start.shape[0] - 1
+    total = 0
+    for b in range(nb):
+        for i in range(node_start[b], node_start[b + 1] - 1):
+            lo, hi = _query_range(wq_sorted, nodes_w[i], nodes_w[i + 1])
+            total += hi - lo
+    qi = np.empty(total, dtype=np.int64)
+    br = np.empty(total, dtype=np.int64)
+    xr = np.empty(total)
+    sr = np.empty(total)
+    cv = np.empty(total, dtype=np.bool_)
+    be = np.empty(total)
+    n = 0
+    for b in range(nb):
+        for i in range(node_start[b], node_start[b + 1] - 1):
+            lo, hi = _query_range(wq_sorted, nodes_w[i], nodes_w[i + 1])
+            for q in range(lo, hi):
+                x, s, c, e = _solve_on_interval(wq_sorted[q], nodes_x[i], nodes_x[i + 1],
+                                                nodes_w[i], nodes_w[i + 1], nodes_s[i],
+                                                nodes_s[i + 1], r, form, tab, rtol, newton_tol, maxit)
+                qi[n] = q
+                br[n] = b
+                xr[n] = x
+                sr[n] = s
+                cv[n] = c
+                be[n] = e
+                n += 1
+    return qi, br, xr, sr, cv, be
+
+
+def values_at_x(xq, nodes_x, nodes_w, nodes_s, node_start, r, form, tab, newton_tol, maxit):
+    """w and dw/dx of every branch at each x of ``xq`` inside the branch's node range
+    (Newton in w from its Hermite interpolant). Returns (W, S, converged), shape
+    (queries, branches); NaN where a branch does not reach x."""
+    nb = node_start.shape[0] - 1
+    nq = xq.shape[0]
+    W = np.full((nq, nb), np.nan)
+    S = np.full((nq, nb), np.nan)
+    C = np.zeros((nq, nb), dtype=np.bool_)
+    for b in range(nb):
+        lo = node_start[b]
+        hi = node_start[b + 1]
+        if hi - lo < 2:
+            continue
+        for q in range(nq):
+            x = xq[q]
+            if x < nodes_x[lo] or x > nodes_x[hi - 1]:
+                continue
+            i = lo + np.searchsorted(nodes_x[lo:hi], x) - 1
+            i = min(max(i, lo), hi - 2)
+            w, conv, s, _ = _branch_w(x, nodes_x[i], nodes_x[i + 1], nodes_w[i], nodes_w[i + 1],
+                                      nodes_s[i], nodes_s[i + 1], r, form, tab, newton_tol, maxit)
+            W[q, b] = w
+            S[q, b] = s
+            C[q, b] = conv
+    return W, S, C
