@@ -46,9 +46,11 @@ __all__ = ["THIN_WALL_ETA", "THIN_STEP", "thin_table", "thin_det", "thin_root_no
 #: both forms resolve every root of the oracle grid; beyond it Gazis's 6x6 cannot).
 THIN_WALL_ETA = 0.95
 #: Largest step across the wall, as (step length) x (fastest rate of the fields:
-#: max(k, omega/c_s, m/r, 1)); with EXTRAPOLATION_LEVELS levels the truncation error is
-#: far below rounding (measured: 1e-16 relative to the largest entry of Phi).
-THIN_STEP = 0.5
+#: max(k, omega/c_s, m/r, 1)). With EXTRAPOLATION_LEVELS levels the truncation error is
+#: 1e-16 of the largest entry of Phi at 0.5, but D cancels: on the plate-like F(2,1) at
+#: eta 0.99, k b = 47, steps of 0.5 left 7e-13 of x D_x in D (the root off by that much,
+#: and sent to mpmath); at 0.25, 1e-15, the rounding.
+THIN_STEP = 0.25
 #: Levels of the Bulirsch-Stoer extrapolation (modified midpoint with 2, 4, ..., 2L
 #: substeps): order 2L in the step.
 EXTRAPOLATION_LEVELS = 6
@@ -200,13 +202,14 @@ def thin_det(x, w, q, tab):
 def _noise(x, w, q, tab):
     """(noise of D, D_x, D_w): SPREAD_SAFETY times the largest change of D when the wall
     is crossed in 1 to SPREAD_VARIANTS more steps (each a different sequence of
-    roundings and truncations), or |D| itself if larger; at least the rounding bound of
-    the final 3x3 (DET_ULPS)."""
+    roundings and truncations); at least the rounding bound of the final 3x3 (DET_ULPS).
+    Not |D| itself: the residual of a root is the Newton iteration's to judge, and a root
+    converged to 3e-13 would otherwise count as unresolved and go to mpmath."""
     eta = tab[0, 0, 0, 0]
     m = tab[0, 0, 0, 1]
     D, Dx, Dw = thin_det(x, w, q, tab)
     n = _steps(eta, x, w, m)
-    spread = abs(D)
+    spread = 0.0
     P = np.empty((3, 3))
     for k in range(1, SPREAD_VARIANTS + 1):
         Y = _propagate(eta, x, w, q, m, 6, n + k)

@@ -80,6 +80,28 @@ def test_the_resolution_bound_stays_above_the_actual_error():
     assert worst >= 2.0, worst
 
 
+def test_the_plate_like_branch_at_large_k_is_resolved_in_double(monkeypatch):
+    """F(2,1) at eta 0.99 above the ring frequency (phase speed 0.23 c_s, k b 43 to 50):
+    its double roots are resolved to rtol (so none is sent to mpmath, where each took 1-2 s)
+    and equal the oracle's. With steps of 0.5 rate-lengths the extrapolation's truncation
+    put 7e-13 into D there (the spread caught it, and 32 of 542 roots went to mpmath)."""
+    import pochhammer._tracer as tracer
+
+    polished = []
+    real = tracer._mp_polish
+    monkeypatch.setattr(tracer, "_mp_polish", lambda *a, **k: polished.append(a) or real(*a, **k))
+    r = r_of(0.3)
+    w = np.linspace(8.8, 11.8, 31)
+    roots = solve_roots(r, w, order=2, eta=0.99)
+    assert roots.converged.all()
+    assert not polished, [(a[0], a[1]) for a in polished]
+    low = roots.mode == 1
+    assert np.all(roots.x[low] > 42.0)
+    for i in np.flatnonzero(low)[[0, -1]]:
+        x, wi = roots.x[i], roots.w[i]
+        assert abs(mp_root_near(2, x, wi, r, 0.99, dps=40) - x) <= 1e-12 * x, (x, wi)
+
+
 def test_a_thin_pipe_through_the_public_api():
     """A steel tube of 20 mm with a 0.2 mm wall (radius ratio 0.99): F(1,n) and F(2,n)
     curves, their cutoffs, and the curve's lowest F(2,1) root against the oracle."""
