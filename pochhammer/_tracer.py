@@ -178,11 +178,14 @@ F11_NOISE_TARGET_PIPE = 1e-8
 F11_NODES = 48
 F11_X_MAX = 8.0
 #: A pipe's F(1,1) costs about ten times as much per mpmath evaluation (a 6x6 and series
-#: in place of a 3x3 and Bessel functions): half the nodes, from k b = 1e-3 (the Hermite
-#: interpolant between them is only the continuation's guess; every root below x_d is
-#: solved in mpmath).
-F11_NODES_PIPE = 24
+#: in place of a 3x3 and Bessel functions): about half the density of nodes, from k b =
+#: 1e-3 to F11_X_MAX_PIPE (the Hermite interpolant between them is only the continuation's
+#: guess; every root below x_d is solved in mpmath). The nodes stop at the fourth resolved
+#: one in a row; the range reaches further than the rod's because an auxetic pipe's 6x6
+#: resolves F(1,1) only from k b = 2.5 (nu = -0.9, eta = 0.8: 5e-9 at 2.8, 1e-11 at 6.8).
+F11_NODES_PIPE = 26
 F11_X_MIN_PIPE = 1e-3
+F11_X_MAX_PIPE = 16.0
 
 
 def _f11_noise(r: float, x: np.ndarray, w: np.ndarray, eta: float = 0.0) -> np.ndarray:
@@ -197,7 +200,7 @@ def _f11_noise(r: float, x: np.ndarray, w: np.ndarray, eta: float = 0.0) -> np.n
                             thin_table(eta, 1))
     if eta > 0.0:
         return pipe_f_w_noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r,
-                              pipe_f_table(eta, 1, 4.0 * F11_X_MAX))
+                              pipe_f_table(eta, 1, 4.0 * F11_X_MAX_PIPE))
 
     ga = g_set_numpy(r * w * w - x * x, 1)[:3]
     gb = g_set_numpy(w * w - x * x, 1)[:3]
@@ -245,12 +248,13 @@ def _f11_dps(x: float, eta: float) -> int:
 def _f11_start(r: float, eta: float = 0.0):
     """F(1,1) from the origin to x_d, where the double determinant becomes trustworthy
     (its noise at the roots below F11_NOISE_TARGET): nodes (x, w, dw/dx) solved in
-    mpmath on a geometric grid up to F11_X_MAX, the origin first. A pipe (radius ratio
-    ``eta``) bends with the radius of gyration sqrt(1 + eta^2) / 2 of its section."""
+    mpmath on a geometric grid up to F11_X_MAX (a pipe: F11_X_MAX_PIPE), the origin
+    first. A pipe (radius ratio ``eta``) bends with the radius of gyration
+    sqrt(1 + eta^2) / 2 of its section."""
     nu = poisson_ratio_of(r)
     c0 = math.sqrt(2.0 * (1.0 + nu)) * math.sqrt(1.0 + eta * eta)
     xs = (np.geomspace(1e-4, F11_X_MAX, F11_NODES) if eta == 0.0
-          else np.geomspace(F11_X_MIN_PIPE, F11_X_MAX, F11_NODES_PIPE))
+          else np.geomspace(F11_X_MIN_PIPE, F11_X_MAX_PIPE, F11_NODES_PIPE))
     ws, ss = [], []
     target = F11_NOISE_TARGET if eta == 0.0 else F11_NOISE_TARGET_PIPE
     run = 0  # nodes in a row whose noise is below the target
@@ -274,7 +278,7 @@ def _f11_start(r: float, eta: float = 0.0):
     if run < 4:
         wall = _WALL_TEXT.format(eta=eta) if 0.0 < eta < THIN_WALL_ETA else ""
         raise TracerError(f"F(1,1) at nu = {nu:.6g}: the double-precision determinant is too noisy "
-                          f"up to k a = {F11_X_MAX:g}{wall}")
+                          f"up to k a = {xs[-1]:g}{wall}")
     keep = len(ws) - 3  # up to the first node of the run
     ws, ss = np.asarray(ws), np.asarray(ss)
     return (np.concatenate([[0.0], xs[:keep]]), np.concatenate([[0.0], ws[:keep]]),

@@ -40,7 +40,7 @@ def _check_against_scan(nu, eta, m, w=W):
 
 
 @pytest.mark.parametrize("nu,eta,m", [(0.3, 0.5, 1), (0.3, 0.1, 3), (-0.9, 0.5, 2), (0.49, 0.8, 1),
-                                      (0.0, 0.95, 2), (0.3, 0.95, 5)])
+                                      (0.0, 0.95, 2), (0.3, 0.95, 5), (-0.9, 0.8, 1)])
 def test_every_root_is_a_root_of_gazis_determinant(nu, eta, m):
     """Same count and the same roots (1e-9) as a scan of the independent 6x6 in each
     interval between its lines A = 0 and B = 0."""
@@ -53,8 +53,6 @@ def test_every_root_is_a_root_of_gazis_determinant(nu, eta, m):
 @pytest.mark.parametrize("m", [1, 2, 10])
 def test_every_root_on_the_whole_grid(nu, eta, m):
     """The grid's corners (the fast test above holds nu 0.3, eta 0.5 and m 3, 5)."""
-    if nu == -0.9 and eta == 0.8 and m == 1:
-        pytest.skip("refused: test_a_pipe_the_double_determinant_cannot_trace_is_refused")
     _check_against_scan(nu, eta, m)
 
 
@@ -203,12 +201,22 @@ def test_no_spurious_root_on_the_shear_line():
         assert abs(plain[1]) < 0.05 * abs(plain[0])  # the oracle's B^2: 100x smaller
 
 
-def test_a_pipe_the_double_determinant_cannot_trace_is_refused():
-    """nu = -0.9 at eta 0.8 (below THIN_WALL_ETA, so Gazis's 6x6): near k = 0 it cannot
-    resolve F(1,1) up to k b = 8: refused, naming the cause (not a wrong curve). Thinner
-    walls are traced by the transfer matrix (test_pipe_thin)."""
-    with pytest.raises(TracerError, match="tractions at its two surfaces nearly cancel"):
-        solve_roots(r_of(-0.9), np.array([2.0]), order=1, eta=0.8)
+def test_f11_the_double_determinant_cannot_resolve_is_refused(monkeypatch):
+    """Where Gazis's double 6x6 does not resolve F(1,1) within the mpmath start's range,
+    the trace is refused, naming the cause (not a wrong curve). No pipe of the accepted
+    range is refused now (nu = -0.9 at eta 0.8 needs the start to k b = 3.4, within
+    F11_X_MAX_PIPE = 16; test_every_root_is_a_root_of_gazis_determinant checks it): the
+    range is cut to k b = 1 here to reach the refusal."""
+    import pochhammer._tracer as tracer
+
+    monkeypatch.setattr(tracer, "F11_X_MAX_PIPE", 1.0)
+    tracer._f11_start.cache_clear()  # its nodes are remembered per (r, eta)
+    try:
+        with pytest.raises(TracerError, match=r"too noisy up to k a = 1 .*tractions at its two "
+                                              "surfaces nearly cancel"):
+            solve_roots(r_of(-0.9), np.array([2.0]), order=1, eta=0.8)
+    finally:
+        tracer._f11_start.cache_clear()
 
 
 def test_pipe_flexural_through_the_public_api(tmp_path):
