@@ -153,10 +153,10 @@ class _Branches:
 def _form(r: float, order: int = 0, eta: float = 0.0) -> int:
     """The kernel's determinant: F(m,n) for order m >= 1; for L(0,n), nu = 0 exactly
     (r = 1/2) has an exact plane-wave factor that crosses every branch; L(0,n) of a pipe
-    (radius ratio ``eta`` > 0) its own, and F(m,n) of a pipe Gazis's 6x6 or, from
-    THIN_WALL_ETA up, the wall's transfer matrix."""
-    if eta > 0.0 and order > 0:  # a thin wall: the transfer matrix (see _pipe_thin)
-        return (K.FORM_PIPE_THIN if eta >= THIN_WALL_ETA else K.FORM_PIPE_F) + order
+    (radius ratio ``eta`` > 0) its own, and F(m,n) of a pipe Gazis's 6x6 or the wall's
+    transfer matrix (:func:`_thin_wall`)."""
+    if eta > 0.0 and order > 0:
+        return (K.FORM_PIPE_THIN if _thin_wall(r, order, eta) else K.FORM_PIPE_F) + order
     if eta > 0.0:
         return K.FORM_PIPE_L_NU0 if r == 0.5 else K.FORM_PIPE_L
     if order > 0:
@@ -188,14 +188,15 @@ F11_X_MIN_PIPE = 1e-3
 F11_X_MAX_PIPE = 16.0
 
 
-def _f11_noise(r: float, x: np.ndarray, w: np.ndarray, eta: float = 0.0) -> np.ndarray:
+def _f11_noise(r: float, x: np.ndarray, w: np.ndarray, eta: float = 0.0,
+               thin: bool | None = None) -> np.ndarray:
     """Relative change of the F(1,1) root in w that rounding its Bessel values by one
     unit (2.2e-16, eight fixed sign patterns) causes, at the roots (x, w); for a pipe
-    (``eta`` > 0) the first-order bound of its determinant (pipe_f_w_noise), or from
-    THIN_WALL_ETA up the transfer matrix's resolution (thin_w_noise)."""
+    (``eta`` > 0) the first-order bound of its 6x6 (pipe_f_w_noise), or with ``thin``
+    (default: :func:`_thin_wall`) the transfer matrix's resolution (thin_w_noise)."""
     from ._flexural import g_set_numpy
 
-    if eta >= THIN_WALL_ETA:
+    if eta > 0.0 and (_thin_wall(r, 1, eta) if thin is None else thin):
         return thin_w_noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r,
                             thin_table(eta, 1))
     if eta > 0.0:
@@ -244,13 +245,43 @@ def _f11_dps(x: float, eta: float) -> int:
     return RESCUE_DPS + 20 + int(math.ceil(F11_PIPE_DIGITS_PER_DECADE * max(0.0, -math.log10(x))))
 
 
-@functools.lru_cache(maxsize=64)
 def _f11_start(r: float, eta: float = 0.0):
     """F(1,1) from the origin to x_d, where the double determinant becomes trustworthy
     (its noise at the roots below F11_NOISE_TARGET): nodes (x, w, dw/dx) solved in
     mpmath on a geometric grid up to F11_X_MAX (a pipe: F11_X_MAX_PIPE), the origin
     first. A pipe (radius ratio ``eta``) bends with the radius of gyration
-    sqrt(1 + eta^2) / 2 of its section."""
+    sqrt(1 + eta^2) / 2 of its section. Raises TracerError if the determinant the
+    trace uses does not resolve F(1,1) within that range."""
+    thin = eta > 0.0 and _thin_wall(r, 1, eta)
+    nodes = _f11_nodes(r, eta, thin)
+    if nodes is None:
+        nu = poisson_ratio_of(r)
+        x_max = F11_X_MAX if eta == 0.0 else F11_X_MAX_PIPE
+        wall = _WALL_TEXT.format(eta=eta) if eta > 0.0 and not thin else ""
+        raise TracerError(f"F(1,1) at nu = {nu:.6g}: the double-precision determinant is too noisy "
+                          f"up to k a = {x_max:g}{wall}")
+    return nodes
+
+
+@functools.lru_cache(maxsize=64)
+def _thin_wall(r: float, order: int, eta: float) -> bool:
+    """Whether a pipe's F(order,n) is traced on the wall's transfer matrix (_pipe_thin)
+    rather than Gazis's 6x6: from THIN_WALL_ETA up; and F(1,n) below it where the 6x6
+    does not resolve F(1,1) near k = 0 within the mpmath start's range (auxetic pipes:
+    nu = -0.9 at eta 0.85-0.95, nu = -0.7 at 0.93), since the transfer matrix resolves it
+    from k b = 0.05 there. Its rounding grows with k (b - a), so such a pipe's roots at
+    high frequency are polished in mpmath more often (slower, not worse)."""
+    if not (eta > 0.0 and order > 0):
+        return False
+    if eta >= THIN_WALL_ETA:
+        return True
+    return order == 1 and _f11_nodes(r, eta, False) is None
+
+
+@functools.lru_cache(maxsize=64)
+def _f11_nodes(r: float, eta: float, thin: bool):
+    """_f11_start's nodes on the 6x6 or (``thin``) the transfer matrix, or None if that
+    determinant does not resolve F(1,1) within the range."""
     nu = poisson_ratio_of(r)
     c0 = math.sqrt(2.0 * (1.0 + nu)) * math.sqrt(1.0 + eta * eta)
     xs = (np.geomspace(1e-4, F11_X_MAX, F11_NODES) if eta == 0.0
@@ -272,13 +303,11 @@ def _f11_start(r: float, eta: float = 0.0):
         p = xi * si / wi
         # the noise falls as about x^-3 but dips at isolated points: ask for 4 good in a
         # row, and stop there (the nodes beyond are not used)
-        run = run + 1 if _f11_noise(r, np.array([xi]), np.array([wi]), eta)[0] <= target else 0
+        run = run + 1 if _f11_noise(r, np.array([xi]), np.array([wi]), eta, thin)[0] <= target else 0
         if run == 4:
             break
     if run < 4:
-        wall = _WALL_TEXT.format(eta=eta) if 0.0 < eta < THIN_WALL_ETA else ""
-        raise TracerError(f"F(1,1) at nu = {nu:.6g}: the double-precision determinant is too noisy "
-                          f"up to k a = {xs[-1]:g}{wall}")
+        return None
     keep = len(ws) - 3  # up to the first node of the run
     ws, ss = np.asarray(ws), np.asarray(ss)
     return (np.concatenate([[0.0], xs[:keep]]), np.concatenate([[0.0], ws[:keep]]),
@@ -357,13 +386,14 @@ def _f11_start_value(r: float, x: float, eta: float = 0.0) -> tuple:
 _WALL_TEXT = (" (a pipe of radius ratio {eta:g}: near k = 0 and at low frequency Gazis's 6x6 loses "
               "the digits the continuation needs, as the tractions at its two surfaces nearly "
               "cancel and its fields tend to one rigid motion; from radius ratio THIN_WALL_ETA = "
-              f"{THIN_WALL_ETA:g} up a pipe's F(m,n) is traced by the wall's transfer matrix, "
+              f"{THIN_WALL_ETA:g} up (and for F(1,n) wherever this happens near k = 0) a pipe's "
+              "F(m,n) is traced by the wall's transfer matrix, "
               "which does not lose them)")
 
 
-def _table(eta: float, order: int, s_max: float) -> np.ndarray:
-    """The kernel's table for the form of (eta, order), covering sqrt|c| <= s_max."""
-    if eta >= THIN_WALL_ETA and order > 0:
+def _table(r: float, eta: float, order: int, s_max: float) -> np.ndarray:
+    """The kernel's table for the form of (r, eta, order), covering sqrt|c| <= s_max."""
+    if eta > 0.0 and order > 0 and _thin_wall(r, order, eta):
         return thin_table(eta, order)
     if eta > 0.0:
         return pipe_f_table(eta, order, s_max) if order > 0 else pipe_table(eta, s_max)
@@ -401,7 +431,7 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
     if w_start.size == 0:  # nu = 0 below the first cutoff: only the plane-wave line
         empty = np.empty(0)
         return _Branches(r, w_max, empty, empty, empty, np.zeros(1, dtype=np.int64),
-                         all_cut), _table(eta, order, 4.0)
+                         all_cut), _table(r, eta, order, 4.0)
     w_drop = w_max * (1.0 + 1e-12) + 1e-12
     # L(0,1) phase speed stays above ~0.8 c_R >= 0.7 c_s, so every branch has left
     # [0, w_drop] well before x_cap; reaching it is reported as a failure, not hidden.
@@ -415,7 +445,7 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
         c_plate = math.sqrt(2.0 / (1.0 - nu))  # c_0 / sqrt(1 - nu^2), over c_s
         x_cap += 2.5 * math.sqrt(math.sqrt(12.0) * w_inc / (c_plate * (1.0 - eta)))
     s_max = 1.5 * max(x_cap, w_inc) + 4.0
-    tab = _table(eta, order, s_max)
+    tab = _table(r, eta, order, s_max)
     _, cap = _branch_estimate(r, w_max, order, eta)
     x0, w0, s0, c0 = _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta)
     kern = K.family(form)
@@ -432,7 +462,7 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
     if status != K.STATUS_OK:
         x = xs[count - 1]
         act = W[count - 1][np.isfinite(W[count - 1])]
-        wall = _WALL_TEXT.format(eta=eta) if 0.0 < eta < THIN_WALL_ETA and order > 0 else ""
+        wall = _WALL_TEXT.format(eta=eta) if K.FORM_PIPE_F <= form < K.FORM_PIPE_THIN else ""
         raise TracerError(f"tracing failed: {_STATUS_TEXT.get(status, status)} at x = k a = {x:.6g}"
                           f" (branch values w = omega a/c_s = {np.array2string(act, precision=6)}){wall}")
     nx, nw, ns, starts = [], [], [], [0]

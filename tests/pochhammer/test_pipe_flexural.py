@@ -40,7 +40,7 @@ def _check_against_scan(nu, eta, m, w=W):
 
 
 @pytest.mark.parametrize("nu,eta,m", [(0.3, 0.5, 1), (0.3, 0.1, 3), (-0.9, 0.5, 2), (0.49, 0.8, 1),
-                                      (0.0, 0.95, 2), (0.3, 0.95, 5), (-0.9, 0.8, 1)])
+                                      (0.0, 0.95, 2), (0.3, 0.95, 5), (-0.9, 0.8, 1), (-0.9, 0.9, 1)])
 def test_every_root_is_a_root_of_gazis_determinant(nu, eta, m):
     """Same count and the same roots (1e-9) as a scan of the independent 6x6 in each
     interval between its lines A = 0 and B = 0."""
@@ -202,21 +202,31 @@ def test_no_spurious_root_on_the_shear_line():
 
 
 def test_f11_the_double_determinant_cannot_resolve_is_refused(monkeypatch):
-    """Where Gazis's double 6x6 does not resolve F(1,1) within the mpmath start's range,
-    the trace is refused, naming the cause (not a wrong curve). No pipe of the accepted
-    range is refused now (nu = -0.9 at eta 0.8 needs the start to k b = 3.4, within
-    F11_X_MAX_PIPE = 16; test_every_root_is_a_root_of_gazis_determinant checks it): the
-    range is cut to k b = 1 here to reach the refusal."""
+    """Where neither Gazis's double 6x6 nor the wall's transfer matrix resolves F(1,1)
+    within the mpmath start's range, the trace is refused, naming the cause (not a wrong
+    curve). No pipe of the accepted range is refused now (nu = -0.9 at eta 0.8 needs the
+    start to k b = 3.4 on the 6x6; at eta 0.9 the 6x6 never resolves it and F(1,n) goes to
+    the transfer matrix: both checked above): the range is cut to k b = 0.01 to reach the
+    refusal; at 1 the transfer matrix takes over."""
     import pochhammer._tracer as tracer
 
-    monkeypatch.setattr(tracer, "F11_X_MAX_PIPE", 1.0)
-    tracer._f11_start.cache_clear()  # its nodes are remembered per (r, eta)
+    def fresh():  # the nodes and the choice of determinant are remembered per (r, eta)
+        tracer._f11_nodes.cache_clear()
+        tracer._thin_wall.cache_clear()
+
+    r = r_of(-0.9)
     try:
-        with pytest.raises(TracerError, match=r"too noisy up to k a = 1 .*tractions at its two "
-                                              "surfaces nearly cancel"):
-            solve_roots(r_of(-0.9), np.array([2.0]), order=1, eta=0.8)
+        monkeypatch.setattr(tracer, "F11_X_MAX_PIPE", 1.0)
+        fresh()
+        assert tracer._thin_wall(r, 1, 0.8)  # the 6x6 is not resolved by k b = 1
+        assert solve_roots(r, np.array([2.0]), order=1, eta=0.8).converged.all()
+        monkeypatch.setattr(tracer, "F11_X_MAX_PIPE", 0.01)
+        fresh()
+        with pytest.raises(TracerError, match=r"too noisy up to k a = 0.01"):
+            solve_roots(r, np.array([2.0]), order=1, eta=0.8)
     finally:
-        tracer._f11_start.cache_clear()
+        monkeypatch.undo()
+        fresh()
 
 
 def test_pipe_flexural_through_the_public_api(tmp_path):
