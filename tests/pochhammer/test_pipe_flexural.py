@@ -9,6 +9,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
+from fixed_k_counts import tracer_and_collocation
 from oracles import r_of
 from pipe_flex_oracle import gazis_det, mp_gazis_det, mp_k0_factors, mp_root_near, scan_roots
 
@@ -16,7 +17,6 @@ import pochhammer as ph
 from pochhammer._kview import frequencies_dimensionless, zgv_dimensionless
 from pochhammer._pipe_flexural import pipe_f_det, pipe_f_table
 from pochhammer._tracer import TracerError, solve_roots
-from pochhammer.bench.collocation import frequencies
 
 W = np.array([0.4, 2.5, 7.0, 13.0])
 
@@ -93,13 +93,7 @@ def test_the_resolution_bound_stays_above_the_actual_error():
 
 @pytest.mark.parametrize("nu,eta,m", [(0.3, 0.5, 1), (-0.5, 0.1, 2), (0.3, 0.9, 1), (0.3, 0.8, 4)])
 def test_counts_at_fixed_k_equal_the_collocation_solver(nu, eta, m):
-    r = r_of(nu)
-    x = np.array([0.05, 0.9, 2.7, 6.0])
-    q, _, w, _, conv, _, _ = frequencies_dimensionless(r, x, 16.0, order=m, eta=eta)
-    assert conv.all()
-    for i, xi in enumerate(x):
-        ref = frequencies(m, r, xi, 16.0, 60, eta=eta, family="flexural")
-        got = np.sort(w[q == i])
+    for xi, got, ref in tracer_and_collocation(r_of(nu), eta, m):
         assert got.size == ref.size, (xi, got, ref)
         # the collocation's own error (its eigenvalues w^2 carry an absolute error that
         # grows for thin walls at small w); this test is about the counts

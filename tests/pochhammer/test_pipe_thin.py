@@ -9,14 +9,13 @@ import math
 
 import numpy as np
 import pytest
+from fixed_k_counts import tracer_and_collocation
 from oracles import r_of
 from pipe_flex_oracle import mp_root_near, mp_root_near_w
 
 import pochhammer as ph
-from pochhammer._kview import frequencies_dimensionless
 from pochhammer._pipe_thin import THIN_WALL_ETA, thin_det, thin_root_noise, thin_table
 from pochhammer._tracer import solve_roots
-from pochhammer.bench.collocation import frequencies
 
 #: mpmath digits for the oracle's roots: its 6x6 loses about 20 at eta 0.99 near k = 0
 ORACLE_DPS = 60
@@ -44,12 +43,7 @@ def test_counts_at_fixed_k_equal_the_collocation_solver(nu, eta, m):
     and w^2 carries an absolute error near 1e-5): it gives the counts above w^2 = 1e-3;
     the values, and every root below, are checked against the oracle's mpmath roots."""
     r = r_of(nu)
-    x = np.array([0.05, 0.9, 2.7, 6.0])
-    q, _, w, _, conv, _, _ = frequencies_dimensionless(r, x, 16.0, order=m, eta=eta)
-    assert conv.all()
-    for i, xi in enumerate(x):
-        ref = frequencies(m, r, xi, 16.0, 60, eta=eta, family="flexural")
-        got = np.sort(w[q == i])
+    for xi, got, ref in tracer_and_collocation(r, eta, m):
         big = got ** 2 > 1e-3
         assert got[big].size == ref[ref ** 2 > 1e-3].size, (xi, got, ref)
         for wi in got[~big] if xi == 6.0 else got:
