@@ -19,7 +19,7 @@ from . import _kernels as K
 from ._rod import poisson_ratio_of
 from ._torsional import torsional_zeros
 from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NOISY_SHIFT_FACTOR, NU_ZERO_TOL, RTOL,
-                      TracerError, _f11_start, _f11_start_value, _form, _mp_w, _trace,
+                      TracerError, _f11_start, _f11_start_value, _form, _mp_w, _thin_rescue, _trace,
                       mp_determinant, noisy_dps, pipe_noise)
 
 __all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
@@ -95,13 +95,20 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
 
 def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
     """A pipe's roots whose double-precision resolution (its bound in x at fixed w, as a
-    relative error in w at fixed x) is worse than rtol: Newton in w in mpmath with the
-    digits the cancellation costs; flagged (C False) if that does not converge within
+    relative error in w at fixed x) is worse than rtol: a F(m,n) root of Gazis's 6x6
+    first by Newton in w on the wall's transfer matrix (_thin_rescue), else Newton in w
+    in mpmath with the digits the cancellation costs; flagged (C False) if that does not converge within
     NOISY_SHIFT_FACTOR times the bound of the double root."""
     q_, b_ = np.nonzero(np.isfinite(W) & ~apart & (x[:, None] > 0))
     noise = pipe_noise(x[q_], W[q_, b_], r, form, tab) * np.abs(S[q_, b_] * x[q_] / W[q_, b_])
     for q, b, nz in zip(q_[noise > rtol], b_[noise > rtol], noise[noise > rtol]):
         w0 = float(W[q, b])
+        if K.FORM_PIPE_F <= form < K.FORM_PIPE_THIN:  # first on the transfer matrix
+            got = _thin_rescue(r, eta, order, float(x[q]), w0, float(nz), rtol, in_w=True)
+            if got is not None and got[2] <= max(BACKWARD_TOL, rtol):
+                W[q, b], S[q, b], R[q, b] = got
+                C[q, b] = apart[q, b] = True
+                continue
         wm, sm, ok = _mp_w(float(x[q]), w0, r, noisy_dps(nz), order, eta=eta)
         if ok and abs(wm - w0) <= max(1e-12, NOISY_SHIFT_FACTOR * nz) * w0:
             W[q, b], S[q, b], R[q, b], C[q, b] = wm, sm, 0.0, True

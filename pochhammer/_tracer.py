@@ -22,7 +22,7 @@ from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
 from ._pipe_flexural import (mp_pipe_f_determinant, pipe_f_cutoffs, pipe_f_root_noise, pipe_f_table,
                              pipe_f_w_noise)
 from ._pipe_longitudinal import mp_pipe_determinant, pipe_cutoffs, pipe_root_noise, pipe_table
-from ._pipe_thin import THIN_WALL_ETA, thin_root_noise, thin_table, thin_w_noise
+from ._pipe_thin import THIN_WALL_ETA, thin_det, thin_root_noise, thin_table, thin_w_noise
 from ._results import spell_label
 from .progress import Progress
 from ._rod import poisson_ratio_of
@@ -630,13 +630,61 @@ def pipe_noise(x, w, r, form, tab):
     return pipe_root_noise(x, w, r, tab, form == K.FORM_PIPE_L_NU0)
 
 
+#: Newton steps of a transfer-matrix rescue (_thin_rescue) before it gives up.
+THIN_RESCUE_ITER = 8
+
+
+def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
+    """A pipe's F(order,n) root (x, w) that Gazis's 6x6 resolves only to ``noise``
+    (relative), solved again by Newton in x at fixed w (``in_w``: in w at fixed x) on the
+    wall's transfer matrix (_pipe_thin: the same modes, 15-170 us per evaluation against
+    1-50 ms for the mpmath 6x6). Returns (the new x, or w, dw/dx, backward error) if it
+    converges to rtol, stays within max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise) of
+    where it started and the transfer matrix resolves it to rtol (thin_root_noise,
+    thin_w_noise); else None (the caller goes on to mpmath). Its rounding grows with
+    k (b - a), so it serves the low-frequency roots of thick walls (F(1,1) near k = 0)."""
+    tab = thin_table(eta, order)
+    v0 = w if in_w else x
+    for _ in range(THIN_RESCUE_ITER):
+        D, Dx, Dw = thin_det(x, w, r, tab)
+        if Dx == 0.0 or Dw == 0.0 or not math.isfinite(D):
+            return None
+        if in_w:
+            step = D / Dw
+            w -= step
+        else:
+            step = D / Dx
+            x -= step
+        if abs(step) <= rtol * abs(w if in_w else x):  # its rounding (about 1e-13) stops it near there
+            break
+    else:
+        return None
+    v = w if in_w else x
+    if not abs(v - v0) <= max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise) * abs(v0):
+        return None
+    resolution = (thin_w_noise if in_w else thin_root_noise)(np.array([x]), np.array([w]), r, tab)[0]
+    if not resolution <= rtol:
+        return None
+    D, Dx, Dw = thin_det(x, w, r, tab)
+    return v, -Dx / Dw, float(K._backward_error(x, w, D, Dx, Dw))
+
+
 def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apart,
                              rtol, maxiter, order=0):
     """Thin walls (and nu -> -1) cost the pipe's determinant digits: the rows of the two
-    surfaces nearly cancel. Roots it cannot resolve to rtol are solved again in mpmath,
-    in place; one that does not converge there is flagged with the reason."""
+    surfaces nearly cancel. Roots it cannot resolve to rtol are solved again, in place:
+    a F(m,n) root of Gazis's 6x6 first on the wall's transfer matrix (_thin_rescue), then,
+    and every other, in mpmath; one that does not converge there is flagged with the
+    reason."""
     noise = pipe_noise(x, wq, r, form, tab)
     for i in np.flatnonzero((noise > rtol) & (x > 0.0) & ~apart):
+        if K.FORM_PIPE_F <= form < K.FORM_PIPE_THIN:
+            got = _thin_rescue(r, eta, order, float(x[i]), float(wq[i]), float(noise[i]), rtol)
+            if got is not None and got[2] <= max(BACKWARD_TOL, rtol):
+                apart[i] = True
+                x[i], slope[i], res[i] = got
+                conv[i], reason[i] = True, ""
+                continue
         dps = noisy_dps(noise[i])
         shift = max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise[i])
         xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=1e-3 * rtol, order=order,

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 from fixed_k_counts import tracer_and_collocation
 from oracles import r_of
-from pipe_flex_oracle import gazis_det, mp_gazis_det, mp_k0_factors, mp_root_near, scan_roots
+from pipe_flex_oracle import (gazis_det, mp_gazis_det, mp_k0_factors, mp_root_near, mp_root_near_w,
+                              scan_roots)
 
 import pochhammer as ph
 from pochhammer._kview import frequencies_dimensionless, zgv_dimensionless
@@ -221,6 +222,46 @@ def test_f11_the_double_determinant_cannot_resolve_is_refused(monkeypatch):
     finally:
         monkeypatch.undo()
         fresh()
+
+
+def test_roots_the_6x6_cannot_resolve_are_solved_on_the_transfer_matrix(monkeypatch):
+    """F(1,1) of a thick wall (eta 0.5) at k b 0.5-1.2: Gazis's 6x6 resolves it only to
+    1e-10-1e-12, worse than rtol; the transfer matrix resolves most of these roots in
+    double precision (before mpmath, which took 25 ms each), and every root equals the
+    oracle's mpmath root."""
+    import pochhammer._tracer as tracer
+
+    rescued, polished = [], []
+    real_rescue, real_polish = tracer._thin_rescue, tracer._mp_polish
+    monkeypatch.setattr(tracer, "_thin_rescue",
+                        lambda *a: rescued.append(a) or real_rescue(*a))
+    monkeypatch.setattr(tracer, "_mp_polish", lambda *a, **k: polished.append(a) or real_polish(*a, **k))
+    r = r_of(0.3)
+    roots = solve_roots(r, np.linspace(0.2, 0.75, 12), order=1, eta=0.5)
+    assert roots.converged.all()
+    assert len(rescued) >= 10  # the 6x6 left them unresolved
+    assert len(polished) <= len(rescued) - 6  # most needed no mpmath
+    for x, w in zip(roots.x, roots.w):
+        assert abs(mp_root_near(1, x, w, r, 0.5, dps=40) - x) <= 1e-11 * x, (x, w)
+
+
+def test_the_other_view_solves_them_on_the_transfer_matrix_too(monkeypatch):
+    """The same at fixed k (frequencies_at's view, Newton in w): the F(1,1) roots the
+    6x6 leaves unresolved at k b 0.5-1.2 are resolved on the transfer matrix, equal to the
+    oracle's mpmath roots."""
+    import pochhammer._kview as kview
+
+    rescued = []
+    real = kview._thin_rescue
+    monkeypatch.setattr(kview, "_thin_rescue",
+                        lambda *a, **k: (lambda g: rescued.append(g is not None) or g)(real(*a, **k)))
+    r = r_of(0.3)
+    x = np.linspace(0.5, 1.2, 8)
+    q, mode, w, _, conv, _, _ = frequencies_dimensionless(r, x, 4.0, order=1, eta=0.5)
+    assert conv.all()
+    assert sum(rescued) >= 4, rescued
+    for i in np.flatnonzero(mode == 1):
+        assert abs(mp_root_near_w(1, x[q[i]], w[i], r, 0.5, dps=40) - w[i]) <= 1e-11 * w[i]
 
 
 def test_pipe_flexural_through_the_public_api(tmp_path):
