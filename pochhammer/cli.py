@@ -285,8 +285,10 @@ def _cmd_curves(args) -> int:
         print(f"wrote {curves.to_json(args.json)}")
     if args.plot:
         _save_plot(args.plot, lambda fig: curves.plot(ax=fig.subplots(2, 1, sharex=True)),
-                   f"{curves.family_label} of a {kind}, b = {rod.radius * 1e3:g} mm, "
-                   f"nu = {rod.poisson_ratio:g}",
+                   f"{curves.family_label} of a {kind}, "
+                   + (f"a = {rod.inner_radius * 1e3:g} mm, b = {rod.outer_radius * 1e3:g} mm, "
+                      if kind == "pipe" else f"a = {rod.radius * 1e3:g} mm, ")
+                   + f"nu = {rod.poisson_ratio:g}",
                    size=(7, 6.4))
     return 0
 
