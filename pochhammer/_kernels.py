@@ -109,17 +109,24 @@ _PIPE_F = _compile_family(det_pipe_f, "pipe_f")
 _PIPE_THIN = _compile_family(det_pipe_thin, "pipe_thin")
 
 
+def gazis_pipe_f(form: int) -> bool:
+    """Whether ``form`` is a pipe's F(m,n) on Gazis's 6x6 (not the thin wall's transfer
+    matrix)."""
+    return FORM_PIPE_F <= form < FORM_PIPE_THIN
+
+
 def family(form: int) -> types.SimpleNamespace:
     """The kernels for ``form``: ``det3``, ``newton_w``, ``trace``, ``branch_nodes``,
     ``solve_queries``, ``values_at_x`` (and the helpers they call), each with the
     signature of :mod:`pochhammer._continuation`'s function of that name."""
+    if gazis_pipe_f(form):
+        return _PIPE_F
     if form >= FORM_PIPE_THIN:
         return _PIPE_THIN
-    if form >= FORM_PIPE_F:
-        return _PIPE_F
     if form in (FORM_PIPE_L, FORM_PIPE_L_NU0):
         return _PIPE_L
     return _ROD
 
 
-__all__ = ["family", "det_rod", "det_pipe_l", "det_pipe_f", "det_pipe_thin", "_hermite", "_backward_error"]
+__all__ = ["family", "gazis_pipe_f", "det_rod", "det_pipe_l", "det_pipe_f", "det_pipe_thin", "_hermite",
+           "_backward_error"]

@@ -103,9 +103,9 @@ def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
     noise = pipe_noise(x[q_], W[q_, b_], r, form, tab) * np.abs(S[q_, b_] * x[q_] / W[q_, b_])
     for q, b, nz in zip(q_[noise > rtol], b_[noise > rtol], noise[noise > rtol]):
         w0 = float(W[q, b])
-        if K.FORM_PIPE_F <= form < K.FORM_PIPE_THIN:  # first on the transfer matrix
+        if K.gazis_pipe_f(form):  # first on the transfer matrix
             got = _thin_rescue(r, eta, order, float(x[q]), w0, float(nz), rtol, in_w=True)
-            if got is not None and got[2] <= max(BACKWARD_TOL, rtol):
+            if got is not None:
                 W[q, b], S[q, b], R[q, b] = got
                 C[q, b] = apart[q, b] = True
                 continue

@@ -196,7 +196,7 @@ def _f11_noise(r: float, x: np.ndarray, w: np.ndarray, eta: float = 0.0,
     (default: :func:`_thin_wall`) the transfer matrix's resolution (thin_w_noise)."""
     from ._flexural import g_set_numpy
 
-    if eta > 0.0 and (_thin_wall(r, 1, eta) if thin is None else thin):
+    if _thin_wall(r, 1, eta) if thin is None else thin:
         return thin_w_noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r,
                             thin_table(eta, 1))
     if eta > 0.0:
@@ -252,14 +252,13 @@ def _f11_start(r: float, eta: float = 0.0):
     first. A pipe (radius ratio ``eta``) bends with the radius of gyration
     sqrt(1 + eta^2) / 2 of its section. Raises TracerError if the determinant the
     trace uses does not resolve F(1,1) within that range."""
-    thin = eta > 0.0 and _thin_wall(r, 1, eta)
-    nodes = _f11_nodes(r, eta, thin)
+    # (a pipe whose 6x6 does not resolve F(1,1) is on the transfer matrix: _thin_wall)
+    nodes = _f11_nodes(r, eta, _thin_wall(r, 1, eta))
     if nodes is None:
         nu = poisson_ratio_of(r)
         x_max = F11_X_MAX if eta == 0.0 else F11_X_MAX_PIPE
-        wall = _WALL_TEXT.format(eta=eta) if eta > 0.0 and not thin else ""
         raise TracerError(f"F(1,1) at nu = {nu:.6g}: the double-precision determinant is too noisy "
-                          f"up to k a = {x_max:g}{wall}")
+                          f"up to k a = {x_max:g}")
     return nodes
 
 
@@ -393,7 +392,7 @@ _WALL_TEXT = (" (a pipe of radius ratio {eta:g}: near k = 0 and at low frequency
 
 def _table(r: float, eta: float, order: int, s_max: float) -> np.ndarray:
     """The kernel's table for the form of (r, eta, order), covering sqrt|c| <= s_max."""
-    if eta > 0.0 and order > 0 and _thin_wall(r, order, eta):
+    if _thin_wall(r, order, eta):
         return thin_table(eta, order)
     if eta > 0.0:
         return pipe_f_table(eta, order, s_max) if order > 0 else pipe_table(eta, s_max)
@@ -462,7 +461,7 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
     if status != K.STATUS_OK:
         x = xs[count - 1]
         act = W[count - 1][np.isfinite(W[count - 1])]
-        wall = _WALL_TEXT.format(eta=eta) if K.FORM_PIPE_F <= form < K.FORM_PIPE_THIN else ""
+        wall = _WALL_TEXT.format(eta=eta) if K.gazis_pipe_f(form) else ""
         raise TracerError(f"tracing failed: {_STATUS_TEXT.get(status, status)} at x = k a = {x:.6g}"
                           f" (branch values w = omega a/c_s = {np.array2string(act, precision=6)}){wall}")
     nx, nw, ns, starts = [], [], [], [0]
@@ -640,8 +639,9 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
     wall's transfer matrix (_pipe_thin: the same modes, 15-170 us per evaluation against
     1-50 ms for the mpmath 6x6). Returns (the new x, or w, dw/dx, backward error) if it
     converges to rtol, stays within max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise) of
-    where it started and the transfer matrix resolves it to rtol (thin_root_noise,
-    thin_w_noise); else None (the caller goes on to mpmath). Its rounding grows with
+    where it started, the transfer matrix resolves it to rtol (thin_root_noise,
+    thin_w_noise) and its backward error is at most max(BACKWARD_TOL, rtol); else None
+    (the caller goes on to mpmath). Its rounding grows with
     k (b - a), so it serves the low-frequency roots of thick walls (F(1,1) near k = 0)."""
     tab = thin_table(eta, order)
     v0 = w if in_w else x
@@ -666,7 +666,8 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
     if not resolution <= rtol:
         return None
     D, Dx, Dw = thin_det(x, w, r, tab)
-    return v, -Dx / Dw, float(K._backward_error(x, w, D, Dx, Dw))
+    res = float(K._backward_error(x, w, D, Dx, Dw))
+    return (v, -Dx / Dw, res) if res <= max(BACKWARD_TOL, rtol) else None
 
 
 def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apart,
@@ -678,9 +679,9 @@ def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason,
     reason."""
     noise = pipe_noise(x, wq, r, form, tab)
     for i in np.flatnonzero((noise > rtol) & (x > 0.0) & ~apart):
-        if K.FORM_PIPE_F <= form < K.FORM_PIPE_THIN:
+        if K.gazis_pipe_f(form):
             got = _thin_rescue(r, eta, order, float(x[i]), float(wq[i]), float(noise[i]), rtol)
-            if got is not None and got[2] <= max(BACKWARD_TOL, rtol):
+            if got is not None:
                 apart[i] = True
                 x[i], slope[i], res[i] = got
                 conv[i], reason[i] = True, ""
