@@ -13,6 +13,7 @@ stiffness calibration, the two-parameter design, and PCC against theoretical sig
 
 from __future__ import annotations
 
+import queue
 import threading
 
 import numpy as np
@@ -27,7 +28,7 @@ from .executors import make_executor
 from .models import (band_velocities, model_interactions, model_properties,
                      model_velocities, reference_velocities, rod_window, scores, signal_frequencies,
                      theory_signals)
-from .plots import MODEL_PLOTS, render_plots
+from .plots import DESIGN_PLOTS, MODEL_PLOTS, SEARCH_PLOTS, render_plots
 from .report import check_out_dir, print_tables, write_outputs
 from .results import ModelResult, StudyResult
 from .search import search_work, sensitivity_rows, spacing_search
@@ -117,6 +118,8 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
     with Progress(_work_count(cfg), "reproduce", enabled=progress) as prog:
         try:
             pending = ex.map(_model_task, _tasks(cfg, theory_cg, k_of))  # a pool starts at once
+            if out_dir is not None:  # after the pool's workers are forked: none has this thread
+                plots = _Plotter()
             # meanwhile, here: the theoretical row, by every extractor on the same signals
             theory_x = theory_signals(cfg, cfg.length, k_of)
             theory_p2p, theory_flags = theory_velocities(cfg, k_of, prog, theory_x)
@@ -129,20 +132,30 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
                 models.append(m)
                 prog.advance()
             models = tuple(models)
-            if out_dir is not None:  # the models' plots are drawn while the search runs
-                plots = _Background(render_plots, StudyResult(
-                    cfg, tuple(float(v) for v in theory_cg), theory_p2p, theory_flags, models,
-                    None, None, (), (), ()), MODEL_PLOTS)
+            cg = tuple(float(v) for v in theory_cg)
+            # each plot is drawn as soon as what it shows is known, while the pool works on
+            # the rest; the design runs before the sensitivity so that its landscape is
+            # drawn meanwhile too, and the run ends with little left to draw
+            if plots is not None:
+                plots.draw(StudyResult(cfg, cg, theory_p2p, theory_flags, models, None, None,
+                                       (), (), ()), MODEL_PLOTS)
             search_rows, refinement, optimum, optimum_rss, sensitivity = (), (), None, None, ()
             if cfg.search:
                 search_rows, refinement, optimum, optimum_rss = spacing_search(cfg, theory_cg, k_of, ex,
                                                                                prog)
-                calibrated = {m.spacing_over_radius: m.contact_stiffness for m in models
-                              if m.stiffness_source == "calibrated" and m.interaction == "nearest"}
-                sensitivity = sensitivity_rows(cfg, theory_cg, k_of, calibrated, ex, prog)
+                if plots is not None and search_rows:
+                    plots.draw(StudyResult(cfg, cg, theory_p2p, theory_flags, models, optimum,
+                                           optimum_rss, search_rows, refinement, ()), SEARCH_PLOTS)
             design, design_points = None, ()
             if cfg.design:
                 design, design_points = design_search(cfg, theory_cg, k_of, ex, prog)
+                if plots is not None and design_points:
+                    plots.draw(StudyResult(cfg, cg, theory_p2p, theory_flags, models, None, None,
+                                           (), (), (), design, design_points), DESIGN_PLOTS)
+            if cfg.search:
+                calibrated = {m.spacing_over_radius: m.contact_stiffness for m in models
+                              if m.stiffness_source == "calibrated" and m.interaction == "nearest"}
+                sensitivity = sensitivity_rows(cfg, theory_cg, k_of, calibrated, ex, prog)
         except BaseException:
             if own:  # interrupted or failed: drop the queued work, do not wait for it
                 ex.shutdown(wait=True, cancel_futures=True)
@@ -153,7 +166,7 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
         finally:
             if own:
                 ex.shutdown()
-    result = StudyResult(cfg, tuple(float(v) for v in theory_cg), theory_p2p, theory_flags, models,
+    result = StudyResult(cfg, cg, theory_p2p, theory_flags, models,
                          optimum, optimum_rss, search_rows, refinement, sensitivity, design,
                          design_points, *theory_gd, *theory_ridge)
     if stream is not None:
@@ -163,27 +176,37 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
     return result
 
 
-class _Background(threading.Thread):
-    """fn(*args) in a thread of this process (which only waits while the pool works);
-    join() returns its value or raises its exception."""
+class _Plotter(threading.Thread):
+    """Draws the study's plots in a thread of this process (which otherwise only waits
+    while the pool works). Jobs (a StudyResult complete enough for the named plots) are
+    drawn one at a time, in the order given (matplotlib is not thread-safe); join()
+    returns {file name: PNG bytes} of every job, or raises the first job's exception."""
 
-    def __init__(self, fn, *args):
+    def __init__(self):
         super().__init__(daemon=True)
-        self._fn, self._args, self._value, self._error = fn, args, None, None
+        self._jobs = queue.SimpleQueue()
+        self._rendered, self._error = {}, None
         self.start()
 
+    def draw(self, result, names) -> None:
+        self._jobs.put((result, names))
+
     def run(self):
-        try:
-            self._value = self._fn(*self._args)
-        except BaseException as exc:  # handed to the caller by join()
-            self._error = exc
+        while (job := self._jobs.get()) is not None:
+            if self._error is None:  # after a failure the rest is not drawn
+                try:
+                    self._rendered.update(render_plots(*job))
+                except BaseException as exc:  # handed to the caller by join()
+                    self._error = exc
 
     def join(self, timeout=None):
+        self._jobs.put(None)
         super().join(timeout)
         if self._error is not None:
             raise self._error
-        return self._value
+        return self._rendered
 
     def finish(self) -> None:
-        """Wait for the thread to end, whatever it raised (the caller is failing already)."""
+        """Wait for the queued plots to end, whatever they raised (the caller is failing)."""
+        self._jobs.put(None)
         super().join()

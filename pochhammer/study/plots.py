@@ -87,7 +87,9 @@ def _signals(result, path):
                 ref = m.reference_signals[k]
                 a.plot(cfg.theory_times * 1e3, ref / np.max(np.abs(ref)), lw=0.6, alpha=0.7,
                        label="theory L(0,1)")
-            a.set_title(f"{m.label}, {fq / 1e3:g} kHz", fontsize=8)
+            # y given: matplotlib then skips placing the title above every tick label
+            # of the axes (most of this figure's drawing time)
+            a.set_title(f"{m.label}, {fq / 1e3:g} kHz", fontsize=8, y=1.0)
             a.set_ylabel("velocity / peak", fontsize=7)
             a.set_xlabel("time (ms)", fontsize=7)
             a.tick_params(labelsize=7)
