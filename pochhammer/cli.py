@@ -492,5 +492,18 @@ def main(argv=None) -> int:
         return 1
 
 
+def console() -> int:
+    """The ``pochhammer`` script and ``python -m pochhammer``: :func:`main`, then the
+    garbage collector frozen (``gc.freeze``) so that the interpreter's exit does not
+    collect every object NumPy, SciPy, Numba and matplotlib made once more: that took
+    0.3-0.4 s of a ``reproduce`` run (measured). Every output is written and closed by
+    then, and the process ends at once. Not in :func:`main`, which tests call in-process."""
+    import gc
+
+    status = main()
+    gc.freeze()
+    return status
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    sys.exit(console())
