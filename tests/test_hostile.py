@@ -176,3 +176,24 @@ def test_ctrl_c_during_reproduce_is_one_line_status_130_and_writes_nothing(tmp_p
     _, err = p.communicate(timeout=300)
     assert p.returncode == 130 and err.strip().splitlines() == ["pochhammer reproduce: interrupted"]
     assert list(tmp_path.iterdir()) == []  # nothing written, nothing half-written
+
+
+@pytest.mark.parametrize("values, bad", [
+    ([1e308, 1e308, 1.0], None),            # the sum overflows; every value is finite
+    ([-1e308, -1e308], None),
+    ([1e308, float("inf"), -1e308], "inf"),  # the sum is NaN
+    ([1.0, float("nan")], "nan"),
+    ([float("inf"), float("-inf")], "inf"),
+])
+def test_finite_check_is_elementwise_where_the_sum_overflows(values, bad):
+    """as_real_array tests a finite sum first (a quarter of the time on a long record):
+    values whose sum overflows must still pass, and an inf or NaN anywhere must not."""
+    from pochhammer.checks import as_real_array
+
+    if bad is None:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no overflow warning from the sum either
+            np.testing.assert_array_equal(as_real_array("x", values), np.asarray(values))
+    else:
+        with pytest.raises(ValueError, match=f"x contains a non-finite value .*{bad}"):
+            as_real_array("x", values)
