@@ -82,8 +82,11 @@ def require_integer(name: str, value, *, minimum: int | None = None) -> int:
     return v
 
 
-def as_real_array(name: str, values) -> np.ndarray:
-    """``values`` (any shape) as a float array, checked to hold real finite numbers only."""
+def as_real_array(name: str, values, *, copy: bool = True) -> np.ndarray:
+    """``values`` (any shape) as a float array, checked to hold real finite numbers only.
+
+    ``copy=False``: ``values`` itself where it already is a float array (for callers that
+    only read it; a copy of a long record costs as much as the check)."""
     try:
         arr = np.asarray(values)
     except (TypeError, ValueError):
@@ -92,7 +95,7 @@ def as_real_array(name: str, values) -> np.ndarray:
         what = {"b": "bools", "c": "complex numbers", "U": "strings", "S": "bytes",
                 "O": "objects"}.get(arr.dtype.kind, f"{arr.dtype} values")
         raise ValueError(f"{name} must hold real numbers (ints or floats), not {what}")
-    arr = arr.astype(float)
+    arr = arr.astype(float, copy=copy)
     # a finite sum means every value is finite (an inf or NaN makes the sum non-finite);
     # only a non-finite sum, which overflow can also give, needs the elementwise test: a
     # quarter of the time on a long record
@@ -107,9 +110,10 @@ def as_real_array(name: str, values) -> np.ndarray:
 
 
 def as_float_array(name: str, values, *, minimum: float | None = None,
-                   allow_equal: bool = True) -> np.ndarray:
-    """Return ``values`` as a 1-D float array, checked to be real, finite (and >= minimum)."""
-    arr = np.atleast_1d(as_real_array(name, values))
+                   allow_equal: bool = True, copy: bool = True) -> np.ndarray:
+    """Return ``values`` as a 1-D float array, checked to be real, finite (and >= minimum);
+    ``copy``: see :func:`as_real_array`."""
+    arr = np.atleast_1d(as_real_array(name, values, copy=copy))
     if arr.ndim != 1:
         raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
     if arr.size == 0:

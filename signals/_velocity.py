@@ -67,14 +67,18 @@ class PeakToPeak:
 def check_record(t, x, travel_length, speed_range) -> tuple:
     """The checks every extractor makes of its record and windows: (t, x, dt, L, c_min,
     c_max), or a ValueError naming what is wrong."""
-    t = as_float_array("t", t)
-    x = as_float_array("x", x)
+    # not copied: the extractors only read t and x (a copy costs as much as the checks)
+    t = as_float_array("t", t, copy=False)
+    x = as_float_array("x", x, copy=False)
     if t.size != x.size:
         raise ValueError(f"t and x must have one length; got {t.size} and {x.size}")
     if t.size < 8:
         raise ValueError(f"t holds {t.size} samples; need at least 8")
     dt = t[1] - t[0]
-    if not np.max(np.abs(np.diff(t) - dt)) <= 1e-6 * abs(dt):  # np.allclose's test, half the time
+    # max |diff - dt| <= tol, from the extremes of diff (rounding is monotonic, so the
+    # same test exactly, with one temporary array instead of three)
+    d = np.diff(t)
+    if not max(d.max() - dt, dt - d.min()) <= 1e-6 * abs(dt):
         raise ValueError("t must be uniformly spaced")
     L = require_positive("travel_length", travel_length)
     try:
@@ -248,7 +252,7 @@ def peak_to_peak_velocity(t, x, travel_length: float, *, speed_range, delay: flo
     if envelope_of_x is None:
         env = envelope(x)
     else:
-        env = as_float_array("envelope_of_x", envelope_of_x)
+        env = as_float_array("envelope_of_x", envelope_of_x, copy=False)  # only read
         if env.size != x.size:
             raise ValueError(f"envelope_of_x has {env.size} samples; x has {x.size}")
     peaks = []

@@ -99,3 +99,19 @@ def test_a_precomputed_envelope_gives_the_same_result():
     assert a == b
     with pytest.raises(ValueError, match="envelope_of_x has 3 samples"):
         sg.peak_to_peak_velocity(T, x, L, speed_range=(4e3, 6e3), envelope_of_x=[1.0, 2.0, 3.0])
+
+
+@pytest.mark.parametrize("shift", [+1e-4, -1e-4, +2e-6, -2e-6])
+def test_one_uneven_step_is_refused_either_way(shift):
+    """The uniform-spacing test looks at the largest and the smallest step: one sample
+    moved by more than 1e-6 of a step, later or earlier, is refused; a record's own
+    rounding (the steps of arange) is not. The record and the signal are not modified."""
+    t = T.copy()
+    t[T.size // 2] += shift * (T[1] - T[0])
+    x = packets(2e-4, 6e-4)
+    t0, x0 = t.copy(), x.copy()
+    with pytest.raises(ValueError, match="uniformly"):
+        sg.peak_to_peak_velocity(t, x, L, speed_range=(4e3, 6e3))
+    assert np.array_equal(t, t0) and np.array_equal(x, x0)
+    assert sg.peak_to_peak_velocity(T, x, L, speed_range=(4e3, 6e3)).ok
+    assert np.array_equal(x, x0)
