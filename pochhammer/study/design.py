@@ -21,6 +21,7 @@ import numpy as np
 import dem
 
 from .config import StudyConfig, count_interval
+from .models import _task_wavenumber, _wavenumber_table, _worker_wavenumber
 from .results import DesignPoint
 from .search import _value, rss_at
 
@@ -40,6 +41,7 @@ def _top(cfg: StudyConfig, s: float) -> float:
 
 def _design_task(args) -> DesignPoint:
     cfg, theory_cg, wavenumber, s, alpha = args
+    wavenumber = _worker_wavenumber(cfg, wavenumber)
     kn_cal = dem.calibrate(cfg.rod, s, length=cfg.length).contact_stiffness
     kn = alpha * kn_cal
     p = rss_at(cfg, theory_cg, wavenumber, s, kn)
@@ -77,7 +79,7 @@ def design_search(cfg: StudyConfig, theory_cg, wavenumber, executor, progress):
 
     def run(pairs):
         new = sorted({(float(s), float(a)) for s, a in pairs} - set(done))
-        tasks = [(cfg, theory_cg, wavenumber, s, a) for s, a in new]
+        tasks = [(cfg, theory_cg, _task_wavenumber(cfg, wavenumber), s, a) for s, a in new]
         for (s, a), p in zip(new, executor.map(_design_task, tasks)):
             done[(s, a)] = p
             progress.advance()
@@ -131,7 +133,6 @@ def run_design(cfg: StudyConfig, *, executor=None, progress: bool | None = False
     points) as :func:`design_search` returns them. ``executor``: see
     :func:`pochhammer.study.run_study` (default a process pool, shut down at the end)."""
     import pochhammer as ph
-    import signals as sg
 
     from ..progress import Progress
     from .executors import make_executor
@@ -139,7 +140,7 @@ def run_design(cfg: StudyConfig, *, executor=None, progress: bool | None = False
     if not isinstance(cfg, StudyConfig):
         raise ValueError(f"cfg={cfg!r} must be a pochhammer.study.StudyConfig")
     theory_cg = ph.group_velocity(cfg.rod, np.asarray(cfg.frequencies))
-    k_of = sg.l01_wavenumber_table(cfg.rod, cfg.theory_times)
+    k_of = _wavenumber_table(cfg)
     own = executor is None
     ex = make_executor() if own else executor
     try:

@@ -240,6 +240,35 @@ def band_velocities(cfg: StudyConfig, t, signals, travel_length: float, windows,
     return tuple(vel), tuple(flags)
 
 
+_WAVENUMBER_TABLES: dict = {}
+
+
+def _wavenumber_table(cfg: StudyConfig) -> sg.WavenumberTable:
+    """The rod's L(0,1) k(omega) on the theoretical signals' grid
+    (:func:`signals.l01_wavenumber_table` over ``cfg.theory_times``: one trace), made
+    once per configuration in each process."""
+    if cfg not in _WAVENUMBER_TABLES:
+        if len(_WAVENUMBER_TABLES) >= 16:
+            _WAVENUMBER_TABLES.clear()
+        _WAVENUMBER_TABLES[cfg] = sg.l01_wavenumber_table(cfg.rod, cfg.theory_times)
+    return _WAVENUMBER_TABLES[cfg]
+
+
+def _task_wavenumber(cfg: StudyConfig, wavenumber):
+    """What a task for a worker carries as ``wavenumber``: None for the table
+    :func:`_wavenumber_table` made for ``cfg`` here (the worker takes its own, the same: a
+    forked worker has this process's, another makes it once), else the table itself.
+    The table is 120 kB; sent with each of a study's 125 tasks, it filled the pool's pipe,
+    so a worker waited between tasks for the rest of its next task, written by a thread
+    of this process that waits for the GIL while the plots are drawn."""
+    return None if wavenumber is _WAVENUMBER_TABLES.get(cfg) else wavenumber
+
+
+def _worker_wavenumber(cfg: StudyConfig, wavenumber):
+    """The table a task carried (:func:`_task_wavenumber`), in the worker."""
+    return _wavenumber_table(cfg) if wavenumber is None else wavenumber
+
+
 _SIGNAL_FREQUENCIES: dict = {}
 
 

@@ -25,9 +25,9 @@ from ..progress import Progress
 from .config import StudyConfig
 from .design import design_search, design_work
 from .executors import make_executor
-from .models import (band_velocities, model_interactions, model_properties,
-                     model_velocities, reference_velocities, rod_window, scores, signal_frequencies,
-                     theory_signals)
+from .models import (_task_wavenumber, _wavenumber_table, _worker_wavenumber, band_velocities,
+                     model_interactions, model_properties, model_velocities, reference_velocities,
+                     rod_window, scores, signal_frequencies, theory_signals)
 from .plots import DESIGN_PLOTS, MODEL_PLOTS, SEARCH_PLOTS, render_plots
 from .report import check_out_dir, print_tables, write_outputs
 from .results import ModelResult, StudyResult
@@ -41,6 +41,7 @@ def _model_task(args) -> ModelResult:
     calibrated if asked, both readings of E_DEM), signals, velocities, both RSS and PCC
     (picklable for a process pool)."""
     cfg, s, source, interaction, theory_cg, k_of = args
+    k_of = _worker_wavenumber(cfg, k_of)
     props = model_properties(cfg.rod, s, source, length=cfg.length, interaction=interaction)
     mv = model_velocities(cfg, s, props.contact_stiffness, keep_signals=True, interaction=interaction)
     return _score(cfg, props, mv, theory_cg, k_of)
@@ -84,6 +85,7 @@ def _score(cfg, props, mv, theory_cg, k_of) -> ModelResult:
 
 
 def _tasks(cfg: StudyConfig, theory_cg=None, k_of=None) -> list:
+    k_of = _task_wavenumber(cfg, k_of)
     return [(cfg, s, src, rule, theory_cg, k_of) for s in cfg.spacings
             for rule in model_interactions(s, cfg.geometric_contacts) for src in cfg.sources]
 
@@ -111,7 +113,7 @@ def run_study(cfg: StudyConfig = StudyConfig(), out_dir=None, *, executor=None,
         check_out_dir(out_dir, overwrite=overwrite)  # before any work
     theory_cg = ph.group_velocity(cfg.rod, np.asarray(cfg.frequencies))
     # the theoretical signals' k(omega), on their coarser grid: one L(0,1) trace for all
-    k_of = sg.l01_wavenumber_table(cfg.rod, cfg.theory_times)
+    k_of = _wavenumber_table(cfg)
     own = executor is None
     ex = make_executor() if own else executor
     plots = None

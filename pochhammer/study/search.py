@@ -22,7 +22,8 @@ import numpy as np
 import dem
 
 from .config import StudyConfig, count_interval
-from .models import model_velocities, reference_velocities, scores, signal_frequencies
+from .models import (_task_wavenumber, _worker_wavenumber, model_velocities, reference_velocities,
+                     scores, signal_frequencies)
 from .results import SearchPoint, SensitivityRow, StudyError
 
 __all__ = ["spacing_search", "sensitivity_rows", "rss_at", "count_interval", "search_work", "METRICS",
@@ -69,6 +70,7 @@ def _reference(cfg: StudyConfig, travel_length: float, wavenumber) -> tuple:
 def _search_task(args) -> SearchPoint:
     """Both RSS of a row at one spacing with K_n calibrated there (picklable for a pool)."""
     cfg, theory, wavenumber, s = args
+    wavenumber = _worker_wavenumber(cfg, wavenumber)
     kn = dem.calibrate(cfg.rod, s, length=cfg.length).contact_stiffness
     return rss_at(cfg, theory, wavenumber, s, kn)
 
@@ -80,6 +82,7 @@ def _value(p: SearchPoint, metric: str) -> float:
 
 def _run(cfg, theory_cg, wavenumber, spacings, executor, progress) -> list:
     out = []
+    wavenumber = _task_wavenumber(cfg, wavenumber)
     for p in executor.map(_search_task, [(cfg, theory_cg, wavenumber, float(s)) for s in spacings]):
         out.append(p)
         progress.advance()
@@ -171,6 +174,7 @@ def spacing_search(cfg: StudyConfig, theory_cg, wavenumber, executor, progress):
 
 def _sensitivity_task(args) -> SensitivityRow:
     cfg, theory_cg, wavenumber, s, kn, dlt = args
+    wavenumber = _worker_wavenumber(cfg, wavenumber)
     p = rss_at(cfg, theory_cg, wavenumber, s, kn * (1 + dlt))
     return SensitivityRow(s, dlt, p.rss, p.rss_signal)
 
@@ -181,6 +185,7 @@ def sensitivity_rows(cfg: StudyConfig, theory_cg, wavenumber, calibrated: dict, 
     ``cfg.sensitivity`` (relative), evaluated through ``executor``. ``calibrated``:
     spacing -> K_n already known."""
     tasks = []
+    wavenumber = _task_wavenumber(cfg, wavenumber)
     for s in cfg.spacings:
         kn = calibrated.get(s) or dem.calibrate(cfg.rod, s, length=cfg.length).contact_stiffness
         tasks += [(cfg, theory_cg, wavenumber, s, kn, dlt) for dlt in cfg.sensitivity]

@@ -45,3 +45,29 @@ def test_the_095R_row_with_geometric_contacts_reads_two_moduli():
     assert pub.youngs_modulus_end_force == pytest.approx(knak2022.TABLE1_YOUNGS_MODULUS_DEM[0.95], rel=7e-3)
     cal = rows[2]
     assert cal.youngs_modulus_dem == pytest.approx(PAPER_ROD.youngs_modulus, rel=1e-12)
+
+
+def test_tasks_refer_to_the_wavenumber_table_instead_of_carrying_it():
+    """A study's tasks carry None for the table this process made for their
+    configuration (120 kB each, 125 tasks), and a worker that has no table makes the same
+    one; any other table is carried as it is."""
+    import pickle
+
+    import numpy as np
+
+    import signals as sg
+    from pochhammer.study import models
+
+    cfg = st.StudyConfig(frequencies=(100e3,))
+    table = models._wavenumber_table(cfg)
+    assert models._wavenumber_table(cfg) is table
+    assert models._task_wavenumber(cfg, table) is None
+    other = sg.l01_wavenumber_table(cfg.rod, cfg.theory_times)
+    assert models._task_wavenumber(cfg, other) is other
+    assert len(pickle.dumps(st.pipeline._tasks(cfg, (1.0,), table))) < len(pickle.dumps(table)) / 10
+    models._WAVENUMBER_TABLES.clear()  # as in a worker started without this process's
+    remade = models._worker_wavenumber(cfg, None)
+    assert remade is not table
+    np.testing.assert_array_equal(remade.omega, table.omega)
+    np.testing.assert_array_equal(remade.k, table.k)
+    assert models._worker_wavenumber(cfg, other) is other
