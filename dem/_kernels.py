@@ -71,38 +71,51 @@ def axial_linear(inv_m, pi, pj, kn, offset, exc_p, fext, dt, steps, every, sens_
 
 
 @numba.njit(cache=True, nogil=True)
+def _with_forces(a, i, s, exc_p, fext, inv_m):
+    """Particle i's acceleration ``a`` (from its contacts) plus each external force on it
+    at step s, added one by one in the order of the excitations, as axial_linear adds
+    them."""
+    for e in range(exc_p.shape[0]):
+        if exc_p[e] == i:
+            a += fext[s, e] * inv_m[i]
+    return a
+
+
+@numba.njit(cache=True, nogil=True)
 def axial_chain(inv_m, kn, offset, exc_p, fext, dt, steps, every, sens_p, sens_q, out):
     """:func:`axial_linear` for a nearest-neighbour chain (contact c joins particles c and
-    c + 1): the same arithmetic in the same order (bit-identical results, tested), in two
-    branch-free passes over contiguous arrays per step instead of six and a scatter.
+    c + 1): the same arithmetic in the same order (the same numbers, tested; only the sign
+    of a zero may differ), in two branch-free passes over contiguous arrays per step
+    instead of six and a scatter.
 
     One pass computes each particle's acceleration, both half kicks (this step's second,
-    the next step's first) and the drift; the other the contact forces. Only the mid-step
-    velocity and two displacement buffers (swapped each step) are stored: the sensors'
-    velocity, acceleration and contact force are formed, by the same operations, before
-    the pass that would overwrite what they read.
+    the next step's first) and the drift; the other the contact forces. The particles
+    with an external force are done again after the first pass, their forces added as
+    axial_linear adds them. Only the mid-step velocity and two displacement buffers
+    (swapped each step) are stored: the sensors' velocity, acceleration and contact force
+    are formed, by the same operations, before the pass that would overwrite what they
+    read.
     """
     n = inv_m.shape[0]
+    n_exc = exc_p.shape[0]
     u = np.zeros(n)
     u_next = np.zeros(n)
     v_mid = np.zeros(n)  # v + (dt/2) a before this step's force: the next kick's start
     F = np.zeros(n + 1)  # F[c + 1]: contact c; F[0] = F[n] = 0 (the free ends)
-    ext = np.zeros(n)
+    v_exc = np.zeros(n_exc)  # an excited particle's v_mid before the pass overwrites it
     half = 0.5 * dt
     kick = 0.0  # step 0: no kick and no drift, only the forces and the record
     # compression positive: F = K_n (overlap - u_int), as in _axial_forces
     for c in range(n - 1):
         F[c + 1] = offset[c] - kn[c] * (u[c + 1] - u[c])
     for s in range(0, steps + 1):
-        for e in range(exc_p.shape[0]):
-            ext[exc_p[e]] = fext[s, e] * inv_m[exc_p[e]]
         if s % every == 0:
             row = s // every
             for k in range(sens_p.shape[0]):
                 i = sens_p[k]
                 q = sens_q[k]
                 fc = (0.0 + F[i]) - F[i + 1]
-                ai = fc * inv_m[i] + ext[i]
+                ai = _with_forces(fc * inv_m[i], i, s, exc_p, fext, inv_m)
                 if q == 0:
                     out[row, k] = u[i]
                 elif q == 1:
@@ -113,11 +126,26 @@ def axial_chain(inv_m, kn, offset, exc_p, fext, dt, steps, every, sens_p, sens_q
                     out[row, k] = fc
         if s == steps:
             break  # recorded; no drift past the end (the status checks the last state)
+        for e in range(n_exc):
+            v_exc[e] = v_mid[exc_p[e]]
+        # axial_linear's (0.0 + F[i]) and its zero external force change only the sign of
+        # a zero: left out of this pass, they cost 15 % of the kernel's time
         for i in range(n):
-            ai = ((0.0 + F[i]) - F[i + 1]) * inv_m[i] + ext[i]
+            ai = (F[i] - F[i + 1]) * inv_m[i]
             w = (v_mid[i] + kick * ai) + half * ai
             v_mid[i] = w
             u_next[i] = u[i] + dt * w
+        for e in range(n_exc):  # the excited particles again (each once), with their forces
+            i = exc_p[e]
+            first = True
+            for e2 in range(e):
+                if exc_p[e2] == i:
+                    first = False
+            if first:
+                ai = _with_forces(((0.0 + F[i]) - F[i + 1]) * inv_m[i], i, s, exc_p, fext, inv_m)
+                w = (v_exc[e] + kick * ai) + half * ai
+                v_mid[i] = w
+                u_next[i] = u[i] + dt * w
         u, u_next = u_next, u
         for c in range(n - 1):
             F[c + 1] = offset[c] - kn[c] * (u[c + 1] - u[c])

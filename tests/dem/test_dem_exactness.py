@@ -259,3 +259,35 @@ def test_fused_chain_kernel_is_bit_identical_to_the_general_pair_kernel():
     K.axial_linear(1.0 / p.masses, pi0, pj0, scene.stiffness, off0, exc_p, fext, dt, steps, 3, sp, sq,
                    out2)
     assert np.array_equal(out2, fused)
+
+
+def test_two_forces_on_one_particle_add_in_the_fused_chain_kernel():
+    """Two excitations on one particle (and one on another) must both act. The fused chain
+    kernel kept only the last force on a particle (the general kernel adds them): its
+    signals were 62 % off. Truth: the general pair kernel on the same scene, the same
+    numbers, every sensor kind, recorded every step and every third."""
+    import pochhammer as ph
+    from dem import _kernels as K
+    from dem._simulation import _excitation_arrays, _run, _sensor_arrays
+
+    scene = dem.study_row(ph.PAPER_ROD, 1.03, length=0.3, contact_stiffness=3.2e9,
+                          excitations=(dem.tone_burst_force(0, 1e5, 5e-8), dem.tone_burst_force(12, 1.2e5, 5e-8),
+                                       dem.tone_burst_force(0, 7e4, 5e-8)),
+                          sensors=(dem.Sensor(20, "displacement"), dem.Sensor(57, "velocity"),
+                                   dem.Sensor(0, "acceleration"), dem.Sensor(0, "velocity"),
+                                   dem.Sensor(12, "contact_force")))
+    steps, dt = 3000, 5e-8
+    fext, exc_p, _ = _excitation_arrays(scene, dt, steps)
+    p = scene.particles
+    pi = np.ascontiguousarray(scene.pairs[:, 0])
+    pj = np.ascontiguousarray(scene.pairs[:, 1])
+    off = scene.stiffness * (p.radii[pi] + p.radii[pj] - (p.positions[pj] - p.positions[pi])
+                             - scene.initial_overlap)
+    sp, sq, _ = _sensor_arrays(scene.sensors)
+    for every in (1, 3):
+        fused, kernel, _ = _run(scene, fext, exc_p, np.zeros(3, dtype=np.int64), dt, steps, every)
+        general = np.zeros_like(fused)
+        assert K.axial_linear(1.0 / p.masses, pi, pj, scene.stiffness, off, exc_p, fext, dt, steps,
+                              every, sp, sq, general) == 0
+        assert scene.is_nearest_chain and np.abs(fused).max() > 0
+        assert np.array_equal(general, fused)
