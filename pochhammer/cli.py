@@ -224,7 +224,9 @@ def _build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", metavar="FILE", help="write the table as JSON")
     b.add_argument("--plot", metavar="FILE.png", default=None,
                    help="save the error-versus-time plot (none unless asked)")
-    b.add_argument("--repeats", type=int, default=5, help="timed runs per row; the median is quoted (default %(default)s)")
+    b.add_argument("--repeats", type=int, default=5,
+                   help="timed runs per row, the median quoted (default %(default)s; the DEM "
+                        "study sweep, 20 ms, gets five times as many)")
     b.add_argument("--quick", action="store_true", help="fewer rows and a cheaper reference (smoke test)")
     b.set_defaults(func=_cmd_bench)
     return parser

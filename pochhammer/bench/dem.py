@@ -6,7 +6,8 @@
   for the exact modal propagator (``modal_signals``), which has no stability limit.
 - the study's sweep (4 spacings x 11 frequencies x 1.5 ms at dt = 5e-8 s): direct
   integration of all 44 runs, and the exact LTI path (one impulse response per spacing,
-  FFT convolution per frequency); cold (new process, empty Numba cache) and warm.
+  FFT convolution per frequency); cold (new process, empty Numba cache) and warm (the
+  median of 5 x repeats runs, on threads kept between runs).
 - particle-steps per second for a chain of 1e5 particles.
 """
 
@@ -38,6 +39,8 @@ STUDY_DT = knak2022.DT
 STUDY_DURATION = knak2022.DURATION
 STUDY_FREQUENCIES = knak2022.FREQUENCIES
 STUDY_LENGTH = knak2022.LENGTH
+#: The study sweep is timed this many times ``repeats`` (it takes about 20 ms).
+SWEEP_REPEATS_FACTOR = 5
 
 
 def _row(s, **kw):
@@ -54,7 +57,6 @@ def study_sweep(method: str = "convolution", *, dt: float = STUDY_DT,
                 duration: float = STUDY_DURATION, frequencies=STUDY_FREQUENCIES,
                 spacings=knak2022.SPACINGS):
     """Far-end velocity of every (spacing, frequency) run: dict spacing -> (n_f, steps+1)."""
-    from concurrent.futures import ThreadPoolExecutor
 
     def one(s):
         n = row_geometry(ROD, s, length=STUDY_LENGTH).particle_count
@@ -65,8 +67,21 @@ def study_sweep(method: str = "convolution", *, dt: float = STUDY_DT,
         # the kernels release the GIL, so the spacings run on both cores
         return burst_response(scene, frequencies, dt=dt, duration=duration)[:, :, 0]
 
-    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-        return dict(zip(spacings, pool.map(one, spacings)))
+    return dict(zip(spacings, _threads().map(one, spacings)))
+
+
+_THREADS = []
+
+
+def _threads():
+    """The sweep's threads, started by its first call and kept, as a program that runs
+    sweeps would keep them: a new pool per call cost 2 ms of a 20 ms sweep (its threads
+    start, and the per-thread product buffers of the convolution are faulted in again)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    if not _THREADS:
+        _THREADS.append(ThreadPoolExecutor(max_workers=os.cpu_count() or 1))
+    return _THREADS[0]
 
 
 def _dt_sweep(repeats, quick):
@@ -201,7 +216,9 @@ def run_dem_benchmark(*, json_path=None, plot_path=None, repeats: int = 5, quick
     with Progress(4, "dem benchmark", enabled=progress) as prog:
         rows, limit = _dt_sweep(max(1, min(repeats, 3)), quick)
         prog.advance()
-        conv_warm = _median(lambda: study_sweep("convolution"), repeats)
+        # a 20 ms sweep: more runs than the rows get, so that the median is not one
+        # scheduling hiccup (its runs spread from 14 to 26 ms within a minute)
+        conv_warm = _median(lambda: study_sweep("convolution"), SWEEP_REPEATS_FACTOR * repeats)
         prog.advance()
         direct_warm = _median(lambda: study_sweep("direct"), 1) if not quick else math.nan
         a = study_sweep("convolution")
