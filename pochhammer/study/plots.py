@@ -69,6 +69,8 @@ def _signals(result, path):
     signal's amplitude factor is left out, see signals.theoretical_signal). The DEM
     signal is drawn on the theory's time grid (every ``decimation``-th sample; its
     Nyquist frequency is 4 times the highest burst's or more)."""
+    from matplotlib.ticker import MaxNLocator
+
     cfg = result.config
     show = [fq for fq in (50e3, 100e3, 150e3) if fq in cfg.frequencies] or list(cfg.frequencies[:3])
     models = [m for m in result.models
@@ -93,6 +95,9 @@ def _signals(result, path):
             a.set_ylabel("velocity / peak", fontsize=7)
             a.set_xlabel("time (ms)", fontsize=7)
             a.tick_params(labelsize=7)
+            # a small panel needs few ticks, and each costs (most of this figure's time)
+            a.set_yticks((-1.0, 0.0, 1.0))
+            a.xaxis.set_major_locator(MaxNLocator(4))
     axes[0, 0].legend(fontsize=6, loc="upper left")
     _margins(fig, left=0.6, bottom=0.45, top=0.3, hspace=0.75, wspace=0.3)
     fig.savefig(path, dpi=110, format="png")
