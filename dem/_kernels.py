@@ -106,8 +106,11 @@ def axial_chain(inv_m, kn, offset, exc_p, fext, dt, steps, every, sens_p, sens_q
     half = 0.5 * dt
     kick = 0.0  # step 0: no kick and no drift, only the forces and the record
     # compression positive: F = K_n (overlap - u_int), as in _axial_forces
+    has_offset = False
     for c in range(n - 1):
         F[c + 1] = offset[c] - kn[c] * (u[c + 1] - u[c])
+        if offset[c] != 0.0:
+            has_offset = True
     for s in range(0, steps + 1):
         if s % every == 0:
             row = s // every
@@ -147,8 +150,12 @@ def axial_chain(inv_m, kn, offset, exc_p, fext, dt, steps, every, sens_p, sens_q
                 v_mid[i] = w
                 u_next[i] = u[i] + dt * w
         u, u_next = u_next, u
-        for c in range(n - 1):
-            F[c + 1] = offset[c] - kn[c] * (u[c + 1] - u[c])
+        if has_offset:
+            for c in range(n - 1):
+                F[c + 1] = offset[c] - kn[c] * (u[c + 1] - u[c])
+        else:  # 0.0 - x is -x but for the sign of a zero
+            for c in range(n - 1):
+                F[c + 1] = -(kn[c] * (u[c + 1] - u[c]))
         kick = half
     return _status(u, v_mid)
 

@@ -291,3 +291,33 @@ def test_two_forces_on_one_particle_add_in_the_fused_chain_kernel():
                               every, sp, sq, general) == 0
         assert scene.is_nearest_chain and np.abs(fused).max() > 0
         assert np.array_equal(general, fused)
+
+
+def test_fused_chain_kernel_with_initial_overlaps_matches_the_general_kernel():
+    """Without OverlapRemoval the chain starts compressed (every contact has an offset);
+    the fused kernel's pass without offsets must not be taken then. Truth: the general
+    pair kernel, the same numbers."""
+    from dem import _kernels as K
+    from dem._simulation import _excitation_arrays, _run, _sensor_arrays
+
+    n = 40
+    x = np.arange(n) * 0.0095  # radii 0.005: every neighbour overlaps by 0.5 mm
+    scene = dem.Scene(dem.Particles(x, np.full(n, 0.005), np.full(n, 0.01)), dem.NearestNeighbours(0.012),
+                      dem.NormalSpring(stiffness=1e7),
+                      excitations=(dem.tone_burst_force(0, 1e5, 5e-8),),
+                      sensors=(dem.Sensor(n - 1, "displacement"), dem.Sensor(5, "contact_force")))
+    assert scene.is_linear and scene.is_nearest_chain
+    steps, dt = 2000, 5e-8
+    fext, exc_p, _ = _excitation_arrays(scene, dt, steps)
+    fused, kernel, _ = _run(scene, fext, exc_p, np.zeros(1, dtype=np.int64), dt, steps, 1)
+    p = scene.particles
+    pi = np.ascontiguousarray(scene.pairs[:, 0])
+    pj = np.ascontiguousarray(scene.pairs[:, 1])
+    off = scene.stiffness * (p.radii[pi] + p.radii[pj] - (p.positions[pj] - p.positions[pi])
+                             - scene.initial_overlap)
+    assert np.all(off > 0)
+    sp, sq, _ = _sensor_arrays(scene.sensors)
+    general = np.zeros_like(fused)
+    K.axial_linear(1.0 / p.masses, pi, pj, scene.stiffness, off, exc_p, fext, dt, steps, 1, sp, sq, general)
+    assert kernel == "axial-linear" and np.abs(fused[:, 0]).max() > 0
+    assert np.array_equal(general, fused)
