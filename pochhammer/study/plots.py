@@ -90,12 +90,13 @@ def _signals(result, path):
                 a.plot(cfg.theory_times * 1e3, ref / np.max(np.abs(ref)), lw=0.6, alpha=0.7,
                        label="theory L(0,1)")
             # y given: matplotlib then skips placing the title above every tick label
-            # of the axes (most of this figure's drawing time)
+            # of the axes (0.06 of the figure's 0.44 s)
             a.set_title(f"{m.label}, {fq / 1e3:g} kHz", fontsize=8, y=1.0)
             a.set_ylabel("velocity / peak", fontsize=7)
             a.set_xlabel("time (ms)", fontsize=7)
             a.tick_params(labelsize=7)
-            # a small panel needs few ticks, and each costs (most of this figure's time)
+            # a small panel needs few ticks, and each is a set of artists to draw (the
+            # ticks were most of the figure's time)
             a.set_yticks((-1.0, 0.0, 1.0))
             a.xaxis.set_major_locator(MaxNLocator(4))
     axes[0, 0].legend(fontsize=6, loc="upper left")
