@@ -17,7 +17,9 @@ the plain columns would be nearly dependent there and the null vector ill-define
 The coefficients are the null vector (SVD, columns normalised) of the traction matrix
 (sigma_rr, sigma_rtheta, sigma_rz at r = a and b; L(0,n): sigma_rr, sigma_rz) at the
 root; the profile is normalised as the solid rod's (the largest of |U|, |V|, |W| is 1
-and positive).
+and positive). Where the tracer follows a pipe's F(m,n) on the wall's transfer matrix
+(thin walls), the profile is the state that matrix carries across the wall instead
+(:func:`pochhammer._pipe_thin.thin_fields`).
 """
 
 from __future__ import annotations
@@ -102,10 +104,22 @@ def _columns(m: int, x: float, w: float, ratio: float, eta: float, r: np.ndarray
 
 
 def _combine(m, x, w, ratio, eta, r):
-    """The mode's nine field arrays at radii r (the last two entries of r: eta and 1)."""
+    """The mode's nine field arrays at radii r (the last two entries of r: eta and 1).
+    A pipe whose F(m,n) the tracer follows on the wall's transfer matrix (a thin wall,
+    :func:`pochhammer._tracer._thin_wall`) gets its profile from that form too
+    (:func:`pochhammer._pipe_thin.thin_fields`): Gazis's fields lose digits across such a
+    wall (c_e was 3e-9 off c_g for F(2,1) at eta = 0.99, 2 kHz)."""
+    from ._tracer import _thin_wall
+
     lam = 1.0 / ratio - 2.0
-    cols = _columns(m, x, w, ratio, eta, r)
     rows = ("rr", "rz") if m == 0 else ("rr", "rt", "rz")
+    if m >= 1 and _thin_wall(ratio, m, eta):
+        from ._pipe_thin import thin_fields
+
+        f = thin_fields(m, x, w, ratio, eta, r)
+        big = max(float(np.max(np.abs(v))) for v in f[:3])
+        return [v / big for v in f], lam, rows
+    cols = _columns(m, x, w, ratio, eta, r)
     st = [_stresses(f, m, x, lam) for f in cols]
     M = np.array([[s[row][k] for s in st] for k in (-2, -1) for row in rows], dtype=float)
     norm = np.linalg.norm(M, axis=0)

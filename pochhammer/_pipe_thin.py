@@ -40,7 +40,7 @@ import numba
 import numpy as np
 
 __all__ = ["THIN_WALL_ETA", "THIN_STEP", "thin_table", "thin_det", "thin_root_noise",
-           "thin_w_noise", "thin_propagator"]
+           "thin_w_noise", "thin_propagator", "propagate_span", "thin_fields"]
 
 #: A pipe's F(m,n) is traced with this form from this radius ratio up (at eta = 0.95
 #: both forms resolve every root of the oracle grid; beyond it Gazis's 6x6 cannot).
@@ -94,7 +94,7 @@ def _rhs(s, Y, out, x, w, q, m, nc):
         out[3, c] = -w2 * U - m * S * inv + x * T - (R - Stt) * inv
         out[4, c] = -w2 * V + m * Stt * inv + x * (x * V - m * W * inv) - 2.0 * S * inv
         out[5, c] = -w2 * W - m * inv * (x * V - m * W * inv) - x * Szz - T * inv
-    if nc == 6:
+    if nc < 18:  # no sensitivity columns
         return
     for c in range(6):  # after the loop above, which also sets columns 6..17
         U, V, W, R, T = Y[0, c], Y[1, c], Y[2, c], Y[3, c], Y[5, c]
@@ -116,9 +116,10 @@ def _rhs(s, Y, out, x, w, q, m, nc):
 
 
 @numba.njit(cache=True)
-def _steps(eta, x, w, m):
+def _steps(eta, x, w, m, r1=1.0):
+    """Steps of at most THIN_STEP rate-lengths from eta to r1."""
     rate = max(1.0, abs(x), abs(w), m / eta)
-    return max(1, int(math.ceil((1.0 - eta) * rate / THIN_STEP)))
+    return max(1, int(math.ceil((r1 - eta) * rate / THIN_STEP)))
 
 
 @numba.njit(cache=True)
@@ -130,10 +131,18 @@ def thin_propagator(eta, x, w, q, m, nc):
 @numba.njit(cache=True)
 def _propagate(eta, x, w, q, m, nc, nbig):
     """thin_propagator over ``nbig`` equal steps."""
+    return propagate_span(eta, 1.0, x, w, q, m, nc, nbig)
+
+
+@numba.njit(cache=True)
+def propagate_span(r0, r1, x, w, q, m, nc, nbig):
+    """Phi(r1, r0) (6 x 6; with nc = 18 also its x- and w-derivatives) over ``nbig``
+    equal steps."""
+    eta = r0
     Y = np.zeros((6, nc))
     for i in range(6):
         Y[i, i] = 1.0
-    H = (1.0 - eta) / nbig
+    H = (r1 - r0) / nbig
     nl = EXTRAPOLATION_LEVELS
     tab = np.empty((nl, nl, 6, nc))
     z0 = np.empty((6, nc))
@@ -243,3 +252,33 @@ def thin_w_noise(x, w, q, tab):
     """Relative resolution in w at fixed x of roots (x, w) (arrays): the noise of D
     over |w D_w|."""
     return _relative_noise(x, w, q, tab, True)
+
+
+def thin_fields(m: int, x: float, w: float, q: float, eta: float, r) -> list:
+    """A thin pipe's F(m,n) profile at the root (x, w) from the wall's state, in the form
+    of :func:`pochhammer._pipe_shapes._fields`: [U, V, W, U', V', W', (U + m V)/r,
+    (V + m U)/r, m W / r] over the radii r (eta <= r <= 1, any order). The state at the
+    inner surface is (u_a, 0): u_a the null vector (SVD) of Phi_tu(1, eta); it is carried
+    to each radius by the propagator, and the derivatives are the first three rows of
+    M(r) y. Free of the cancellation that costs Gazis's fields digits across a thin wall
+    (the same reason the tracer uses this form there)."""
+    r = np.asarray(r, dtype=float)
+    Y = thin_propagator(eta, x, w, q, float(m), 6)
+    _, _, vt = np.linalg.svd(Y[3:6, 0:3])
+    y = np.concatenate([vt[-1], np.zeros(3)])
+    order = np.argsort(r, kind="stable")
+    out = np.empty((6, r.size))
+    dy = np.empty((6, r.size))
+    at = eta
+    one = np.empty((6, 1))
+    for k in order:
+        rk = float(r[k])
+        if rk > at:
+            y = propagate_span(at, rk, x, w, q, float(m), 6, _steps(at, x, w, float(m), rk)) @ y
+            at = rk
+        out[:, k] = y
+        one[:, 0] = y
+        _rhs(rk, one.copy(), one, x, w, q, float(m), 1)
+        dy[:, k] = one[:, 0]
+    U, V, W = out[0], out[1], out[2]
+    return [U, V, W, dy[0], dy[1], dy[2], (U + m * V) / r, (V + m * U) / r, m * W / r]

@@ -115,7 +115,8 @@ class ModeSet:
         The profile is built from the null vector of the traction matrix at the root
         (see :mod:`pochhammer._shapes` for the fields and the normalisation; a pipe's
         L(0,n) and F(m,n): :mod:`pochhammer._pipe_shapes`, Gazis's fields on scaled Bessel
-        pairs, in double precision, refused if its surface traction exceeds
+        pairs, or for a thin wall the state carried across it by the transfer matrix, in
+        double precision, refused if its surface traction exceeds
         PIPE_SHAPE_TRACTION_TOL of its largest stress); a pipe's T(0,n) in closed form,
         u_theta = Y2(beta a) J1(beta r) - J2(beta a) Y1(beta r), or r for T(0,1).
         """

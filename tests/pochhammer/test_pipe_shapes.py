@@ -15,14 +15,17 @@ from pochhammer._pipe_shapes import pipe_energy_velocity_dimensionless, pipe_mod
 from pochhammer._tracer import solve_roots
 
 
-def _navier_residual(m, x, w, ratio, eta):
+def _navier_residual(m, x, w, ratio, eta, degree=59):
     """Largest residual of the three Navier equations at interior points, relative to
-    their largest term, from a degree-59 Chebyshev interpolant of the profile."""
+    their largest term, from a Chebyshev interpolant of the profile (of ``degree``: the
+    interpolant's second derivative amplifies the profile's rounding by about degree^4
+    (2 / (1 - eta))^2, so a thin wall, across which every field is nearly a polynomial of
+    low degree, is checked with a lower one)."""
     lam = 1.0 / ratio - 2.0
-    t = np.cos(np.pi * (np.arange(60) + 0.5) / 60)
+    t = np.cos(np.pi * (np.arange(degree + 1) + 0.5) / (degree + 1))
     r = eta + (1.0 - eta) * (t + 1.0) / 2.0
     (U, V, W), _, _ = pipe_mode_shape_dimensionless(m, x, w, ratio, eta, r)
-    fit = [C.Chebyshev.fit(r, f, 59, domain=[eta, 1.0]) for f in (U, V, W)]
+    fit = [C.Chebyshev.fit(r, f, degree, domain=[eta, 1.0]) for f in (U, V, W)]
     ri = eta + (1.0 - eta) * np.linspace(0.1, 0.9, 7)
     (u, v, z), (u1, v1, z1), (u2, v2, z2) = ([p.deriv(k)(ri) for p in fit] for k in (0, 1, 2))
     d = u1 + (u + m * v) / ri - x * z
@@ -47,17 +50,64 @@ CASES = [(0.3, 0.5, 0, 6.0), (0.3, 0.1, 0, 9.0), (0.3, 0.95, 0, 4.0), (0.3, 0.5,
 
 
 @pytest.mark.parametrize("nu,eta,m,w", CASES)
-def test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu, eta, m, w):
+def test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu, eta, m, w, degree=59):
     ratio = r_of(nu)
     roots = solve_roots(ratio, np.array([w]), order=m, eta=eta)
     assert roots.x.size >= 1
     for x, ww, s in zip(roots.x, roots.w, roots.slope):
         _, _, trac = pipe_mode_shape_dimensionless(m, x, ww, ratio, eta, np.linspace(eta, 1, 5))
         assert trac <= 1e-11, (x, trac)
-        assert _navier_residual(m, x, ww, ratio, eta) <= 1e-7, x
+        assert _navier_residual(m, x, ww, ratio, eta, degree) <= 1e-7, x
         ce, tv, _ = pipe_energy_velocity_dimensionless(m, x, ww, ratio, eta)
         assert abs(ce - s) <= 1e-10 * max(1.0, abs(s)), (x, ce, s)
         assert abs(tv - 1.0) <= 1e-10, (x, tv)
+
+
+#: Walls whose F(m,n) the tracer follows on the transfer matrix (thin, and an auxetic pipe
+#: whose 6x6 cannot resolve F(1,1)): their profiles come from it too. Gazis's fields gave
+#: c_e 2.9e-9 off c_g for F(2,1) at eta = 0.99, w = 0.04 (2 kHz for b = 10 mm).
+THIN_CASES = [(0.3, 0.99, 2, 0.04), (0.3, 0.99, 1, 0.5), (0.3, 0.99, 3, 6.0), (0.3, 0.97, 2, 14.0),
+              (0.3, 0.95, 4, 3.0), (-0.9, 0.9, 1, 2.0)]
+
+
+@pytest.mark.parametrize("nu,eta,m,w", THIN_CASES)
+def test_thin_walls_shapes_are_free_obey_navier_and_carry_energy_at_c_g(nu, eta, m, w):
+    from pochhammer._tracer import _thin_wall
+
+    assert _thin_wall(r_of(nu), m, eta)
+    # across these walls k (b - a) <= 1: degree 10 resolves the fields (the residual is 1e-9
+    # to 2e-8 with it; at degree 8 truncation shows for k (b - a) = 1, above 12 rounding
+    # for eta = 0.99)
+    test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu, eta, m, w, degree=10)
+
+
+@pytest.mark.parametrize("nu,eta,m,w", [(0.3, 0.9, 1, 3.0), (0.3, 0.9, 2, 12.0), (-0.5, 0.8, 3, 8.0)])
+def test_the_walls_transfer_matrix_gives_gazis_fields_where_both_hold(nu, eta, m, w):
+    """Two formulations apart: the state carried across the wall by the propagator
+    (thin_fields) and Gazis's Bessel fields with the null vector of their traction matrix
+    must give one profile (all nine arrays, derivatives included) where both are
+    accurate."""
+    from pochhammer import _pipe_shapes as S
+    from pochhammer._pipe_thin import thin_fields
+
+    ratio = r_of(nu)
+    lam = 1.0 / ratio - 2.0
+    roots = solve_roots(ratio, np.array([w]), order=m, eta=eta)
+    r = np.concatenate([np.linspace(eta, 1.0, 9), [eta, 1.0]])
+
+    def unit(f):
+        comp = np.concatenate(f[:3])
+        return [v / comp[np.argmax(np.abs(comp))] for v in f]
+
+    for x, ww in zip(roots.x, roots.w):
+        cols = S._columns(m, x, ww, ratio, eta, r)
+        st = [S._stresses(c, m, x, lam) for c in cols]
+        M = np.array([[s[row][k] for s in st] for k in (-2, -1) for row in ("rr", "rt", "rz")])
+        norm = np.linalg.norm(M, axis=0)
+        coef = np.linalg.svd(M / norm)[2][-1] / norm
+        gazis = unit([sum(c * f[i] for c, f in zip(coef, cols)) for i in range(9)])
+        carried = unit(thin_fields(m, x, ww, ratio, eta, r))
+        assert max(float(np.max(np.abs(a - b))) for a, b in zip(gazis, carried)) <= 1e-11, x
 
 
 @pytest.mark.parametrize("eta,m,w", [(0.5, 1, 6.0), (0.1, 4, 9.0)])
