@@ -116,9 +116,7 @@ def _combine(m, x, w, ratio, eta, r):
     if m >= 1 and _thin_wall(ratio, m, eta):
         from ._pipe_thin import thin_fields
 
-        f = thin_fields(m, x, w, ratio, eta, r)
-        big = max(float(np.max(np.abs(v))) for v in f[:3])
-        return [v / big for v in f], lam, rows
+        return thin_fields(m, x, w, ratio, eta, r), lam, rows
     cols = _columns(m, x, w, ratio, eta, r)
     st = [_stresses(f, m, x, lam) for f in cols]
     M = np.array([[s[row][k] for s in st] for k in (-2, -1) for row in rows], dtype=float)
