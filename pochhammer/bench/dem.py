@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import shutil
@@ -70,18 +71,14 @@ def study_sweep(method: str = "convolution", *, dt: float = STUDY_DT,
     return dict(zip(spacings, _threads().map(one, spacings)))
 
 
-_THREADS = []
-
-
+@functools.cache
 def _threads():
     """The sweep's threads, started by its first call and kept, as a program that runs
     sweeps would keep them: a new pool per call cost 2 ms of a 20 ms sweep (its threads
     start, and the per-thread product buffers of the convolution are faulted in again)."""
     from concurrent.futures import ThreadPoolExecutor
 
-    if not _THREADS:
-        _THREADS.append(ThreadPoolExecutor(max_workers=os.cpu_count() or 1))
-    return _THREADS[0]
+    return ThreadPoolExecutor(max_workers=os.cpu_count() or 1)
 
 
 def _dt_sweep(repeats, quick):
