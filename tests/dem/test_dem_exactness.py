@@ -222,13 +222,31 @@ def test_simulate_modal_refuses_to_return_non_finite_signals():
         dem.simulate_modal(sc, duration=1e-4, dt=2e-7)
 
 
+def _general_kernel(scene, fext, exc_p, dt, steps, every, contacts=slice(None)):
+    """The general pair kernel (axial_linear) on the scene's contacts, in the order
+    ``contacts`` picks (reversed, it cannot take the fused path's order): (its sensor
+    samples, its status, the contacts' offsets K_n (overlap_0 - u_int))."""
+    from dem import _kernels as K
+    from dem._simulation import _sensor_arrays
+
+    p = scene.particles
+    pi = np.ascontiguousarray(scene.pairs[contacts, 0])
+    pj = np.ascontiguousarray(scene.pairs[contacts, 1])
+    k = np.ascontiguousarray(scene.stiffness[contacts])
+    off = k * (p.radii[pi] + p.radii[pj] - (p.positions[pj] - p.positions[pi])
+               - scene.initial_overlap[contacts])
+    sp, sq, _ = _sensor_arrays(scene.sensors)
+    out = np.zeros((steps // every + 1, sp.size))
+    status = K.axial_linear(1.0 / p.masses, pi, pj, k, off, exc_p, fext, dt, steps, every, sp, sq, out)
+    return out, status, off
+
+
 def test_fused_chain_kernel_is_bit_identical_to_the_general_pair_kernel():
     """The nearest-neighbour chain runs in a fused kernel; the general pair kernel run on
     the same contacts (given in reverse order, so it cannot take the fused path) must give
     the same bits: the fused kernel keeps the arithmetic and its order."""
     import pochhammer as ph
-    from dem import _kernels as K
-    from dem._simulation import _excitation_arrays, _run, _sensor_arrays
+    from dem._simulation import _excitation_arrays, _run
 
     rod = ph.PAPER_ROD
     scene = dem.study_row(rod, 1.03, length=0.3, contact_stiffness=3.2e9,
@@ -238,26 +256,13 @@ def test_fused_chain_kernel_is_bit_identical_to_the_general_pair_kernel():
     steps, dt = 4000, 5e-8
     fext, exc_p, _ = _excitation_arrays(scene, dt, steps)
     fused, kernel, _ = _run(scene, fext, exc_p, np.zeros(1, dtype=np.int64), dt, steps, 3)
-    p = scene.particles
-    pi = np.ascontiguousarray(scene.pairs[::-1, 0])
-    pj = np.ascontiguousarray(scene.pairs[::-1, 1])
-    k = np.ascontiguousarray(scene.stiffness[::-1])
-    off = k * (p.radii[pi] + p.radii[pj] - (p.positions[pj] - p.positions[pi])
-               - scene.initial_overlap[::-1])
-    sp, sq, _ = _sensor_arrays(scene.sensors)
-    out = np.zeros_like(fused)
-    assert K.axial_linear(1.0 / p.masses, pi, pj, k, off, exc_p, fext, dt, steps, 3, sp, sq, out) == 0
+    out, status, _ = _general_kernel(scene, fext, exc_p, dt, steps, 3, slice(None, None, -1))
+    assert status == 0
     assert kernel == "axial-linear" and np.abs(fused).max() > 0
     # reversed contacts add the two forces on a particle in the other order: the same
     # numbers to round-off (not bits); in the original order the bits agree
     np.testing.assert_allclose(out, fused, rtol=1e-12, atol=1e-12 * np.abs(fused).max())
-    out2 = np.zeros_like(fused)
-    pi0 = np.ascontiguousarray(scene.pairs[:, 0])
-    pj0 = np.ascontiguousarray(scene.pairs[:, 1])
-    off0 = scene.stiffness * (p.radii[pi0] + p.radii[pj0] - (p.positions[pj0] - p.positions[pi0])
-                              - scene.initial_overlap)
-    K.axial_linear(1.0 / p.masses, pi0, pj0, scene.stiffness, off0, exc_p, fext, dt, steps, 3, sp, sq,
-                   out2)
+    out2, _, _ = _general_kernel(scene, fext, exc_p, dt, steps, 3)
     assert np.array_equal(out2, fused)
 
 
@@ -267,8 +272,7 @@ def test_two_forces_on_one_particle_add_in_the_fused_chain_kernel():
     signals were 62 % off. Truth: the general pair kernel on the same scene, the same
     numbers, every sensor kind, recorded every step and every third."""
     import pochhammer as ph
-    from dem import _kernels as K
-    from dem._simulation import _excitation_arrays, _run, _sensor_arrays
+    from dem._simulation import _excitation_arrays, _run
 
     scene = dem.study_row(ph.PAPER_ROD, 1.03, length=0.3, contact_stiffness=3.2e9,
                           excitations=(dem.tone_burst_force(0, 1e5, 5e-8), dem.tone_burst_force(12, 1.2e5, 5e-8),
@@ -278,17 +282,10 @@ def test_two_forces_on_one_particle_add_in_the_fused_chain_kernel():
                                    dem.Sensor(12, "contact_force")))
     steps, dt = 3000, 5e-8
     fext, exc_p, _ = _excitation_arrays(scene, dt, steps)
-    p = scene.particles
-    pi = np.ascontiguousarray(scene.pairs[:, 0])
-    pj = np.ascontiguousarray(scene.pairs[:, 1])
-    off = scene.stiffness * (p.radii[pi] + p.radii[pj] - (p.positions[pj] - p.positions[pi])
-                             - scene.initial_overlap)
-    sp, sq, _ = _sensor_arrays(scene.sensors)
     for every in (1, 3):
         fused, kernel, _ = _run(scene, fext, exc_p, np.zeros(3, dtype=np.int64), dt, steps, every)
-        general = np.zeros_like(fused)
-        assert K.axial_linear(1.0 / p.masses, pi, pj, scene.stiffness, off, exc_p, fext, dt, steps,
-                              every, sp, sq, general) == 0
+        general, status, _ = _general_kernel(scene, fext, exc_p, dt, steps, every)
+        assert status == 0
         assert scene.is_nearest_chain and np.abs(fused).max() > 0
         assert np.array_equal(general, fused)
 
@@ -297,8 +294,7 @@ def test_fused_chain_kernel_with_initial_overlaps_matches_the_general_kernel():
     """Without OverlapRemoval the chain starts compressed (every contact has an offset);
     the fused kernel's pass without offsets must not be taken then. Truth: the general
     pair kernel, the same numbers."""
-    from dem import _kernels as K
-    from dem._simulation import _excitation_arrays, _run, _sensor_arrays
+    from dem._simulation import _excitation_arrays, _run
 
     n = 40
     x = np.arange(n) * 0.0095  # radii 0.005: every neighbour overlaps by 0.5 mm
@@ -310,14 +306,7 @@ def test_fused_chain_kernel_with_initial_overlaps_matches_the_general_kernel():
     steps, dt = 2000, 5e-8
     fext, exc_p, _ = _excitation_arrays(scene, dt, steps)
     fused, kernel, _ = _run(scene, fext, exc_p, np.zeros(1, dtype=np.int64), dt, steps, 1)
-    p = scene.particles
-    pi = np.ascontiguousarray(scene.pairs[:, 0])
-    pj = np.ascontiguousarray(scene.pairs[:, 1])
-    off = scene.stiffness * (p.radii[pi] + p.radii[pj] - (p.positions[pj] - p.positions[pi])
-                             - scene.initial_overlap)
+    general, _, off = _general_kernel(scene, fext, exc_p, dt, steps, 1)
     assert np.all(off > 0)
-    sp, sq, _ = _sensor_arrays(scene.sensors)
-    general = np.zeros_like(fused)
-    K.axial_linear(1.0 / p.masses, pi, pj, scene.stiffness, off, exc_p, fext, dt, steps, 1, sp, sq, general)
     assert kernel == "axial-linear" and np.abs(fused[:, 0]).max() > 0
     assert np.array_equal(general, fused)
