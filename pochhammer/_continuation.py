@@ -49,6 +49,16 @@ def det3(x, w, r, form, tab):
 NOISE_STEP = 1e-8
 NOISE_MIN_ITER = 8
 
+#: Root queries: the seed of Newton's method in x is the root of the branch's cubic
+#: Hermite interpolant, iterated until Newton's step there is below this fraction of the
+#: node interval. The iteration converges quadratically, so the seed is then exact to
+#: about its square, far below the interpolant's own error (~PREDICTOR_TOL): solving the
+#: cubic more finely would only cost time.
+SEED_TOL = 1e-7
+#: Root queries: how far (as a fraction of the node interval) a root found by Newton's
+#: method in x may lie outside the interval and still count as the interval's.
+X_SLACK = 1e-9
+
 
 def newton_w(x, w0, r, form, tab, tol, maxit):
     """Root in w at fixed x from w0. Returns (w, converged, dw/dx, backward error)."""
@@ -86,8 +96,21 @@ def _hermite(x, x0, x1, w0, w1, s0, s1):
     return val, d
 
 
+@numba.njit(cache=True)
+def _grown(xs, W, S, rows):
+    """The sample storage with twice the rows, the first ``rows`` copied."""
+    cap = 2 * xs.shape[0]
+    xs2 = np.empty(cap)
+    W2 = np.empty((cap, W.shape[1]))
+    S2 = np.empty((cap, W.shape[1]))
+    xs2[:rows] = xs[:rows]
+    W2[:rows] = W[:rows]
+    S2[:rows] = S[:rows]
+    return xs2, W2, S2
+
+
 def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_s, w_drop, h_init,
-          h_max, h_min, pred_tol, gap_frac, newton_tol, maxit, cap, x_cap, tab):
+          h_max, h_min, pred_tol, gap_frac, newton_tol, maxit, cap, cap_max, x_cap, tab):
     """Trace all branches together (lock-step in x) from their values at ``x_start``
     (0: their cutoffs).
 
@@ -102,13 +125,16 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
     the given nodes ``(pre_x, pre_w, pre_s)`` (empty: not used): F(1,1) near the origin,
     where the double-precision determinant is too noisy, comes from mpmath.
 
+    Storage starts at ``cap`` samples and doubles when full, up to ``cap_max``.
+
     Returns (status, count, xs, W, S, end): samples ``xs[:count]``; for branch b the
-    values ``W[:end[b], b]`` and slopes ``S[:end[b], b]`` (dw/dx).
+    values ``W[:end[b], b]`` and slopes ``S[:end[b], b]`` (dw/dx), NaN in the rows
+    ``end[b]:count``.
     """
     nb = w_start.shape[0]
     xs = np.empty(cap)
-    W = np.full((cap, nb), np.nan)
-    S = np.full((cap, nb), np.nan)
+    W = np.empty((cap, nb))
+    S = np.empty((cap, nb))
     end = np.zeros(nb, dtype=np.int64)
     curv = curv_start.copy()  # d2w/dx2 of the predictor (nonzero only for F(1,1) at the origin)
     wpred = np.empty(nb)
@@ -124,9 +150,11 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
     h = h_init
     status = STATUS_OK
     while nact > 0:
-        if j + 1 >= cap:
-            status = STATUS_CAPACITY
-            break
+        if j + 1 >= xs.shape[0]:
+            if 2 * xs.shape[0] > cap_max:
+                status = STATUS_CAPACITY
+                break
+            xs, W, S = _grown(xs, W, S, j + 1)
         if x > x_cap:
             status = STATUS_RUNAWAY
             break
@@ -174,6 +202,9 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
             curv[b] = (snew[b] - S[j - 1, b]) / h
             W[j, b] = wnew[b]
             S[j, b] = snew[b]
+        for b in range(nact, nb):
+            W[j, b] = math.nan
+            S[j, b] = math.nan
         x = xn
         # Drop rising branches above w_drop from the top, but keep the lowest of them
         # traced as a guard while the branch below it is still in the window: the gap test
@@ -249,33 +280,77 @@ def branch_nodes(xs, Wb, Sb, count, r, form, tab, rtol, newton_tol, maxit):
     return nx[:m], nw[:m], ns[:m], ok
 
 
-def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_tol, maxit):
+@numba.njit(cache=True)
+def _hermite_inverse(wt, x0, x1, w0, w1, s0, s1):
+    """The x in [x0, x1] where the branch's cubic Hermite interpolant (monotone there)
+    equals wt: Newton's method in t = (x - x0)/(x1 - x0), kept inside its bracket."""
+    h = x1 - x0
+    # p(t) = w0 + c1 t + c2 t^2 + c3 t^3, the interpolant of _hermite
+    c1 = h * s0
+    c2 = 3.0 * (w1 - w0) - h * (2.0 * s0 + s1)
+    c3 = 2.0 * (w0 - w1) + h * (s0 + s1)
+    lo, hi = 0.0, 1.0
+    incr = w1 > w0
+    t = (wt - w0) / (w1 - w0)
+    for _ in range(60):
+        p = w0 + t * (c1 + t * (c2 + t * c3))
+        dp = c1 + t * (2.0 * c2 + 3.0 * t * c3)
+        if (p < wt) == incr:
+            lo = t
+        else:
+            hi = t
+        tn = t - (p - wt) / dp if dp != 0.0 else math.nan
+        if not lo <= tn <= hi:  # (NaN too) bisect instead
+            t = 0.5 * (lo + hi)
+            continue
+        # a small Newton step: the new iterate is exact to about its square
+        done = abs(tn - t) <= SEED_TOL
+        t = tn
+        if done:
+            break
+    return x0 + h * t
+
+
+@numba.njit(cache=True)
+def _neighbour_span(nx, nw, lo, hi, p, xa, xb):
+    """Smallest and largest w of a neighbouring branch (nodes ``lo:hi``, monotone between
+    nodes) on [xa, xb], from its nodes strictly outside and inside that range.
+
+    ``p`` is a node index at or before the answer's first node (the search resumes
+    there: callers ask for increasing xa). Returns (w_min, w_max, p, covered); covered
+    is False where the branch has no node before xa or none after xb.
+    """
+    if hi - lo < 2 or nx[lo] >= xa:
+        return 0.0, 0.0, p, False
+    p = max(p, lo)
+    while p + 1 < hi and nx[p + 1] < xa:
+        p += 1
+    wmin = nw[p]
+    wmax = nw[p]
+    q = p + 1
+    while q < hi and nx[q] <= xb:
+        wmin = min(wmin, nw[q])
+        wmax = max(wmax, nw[q])
+        q += 1
+    if q >= hi:
+        return 0.0, 0.0, p, False
+    return min(wmin, nw[q]), max(wmax, nw[q]), p, True
+
+
+def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_tol, maxit,
+                       isolated=False):
     """The root of w_branch(x) = wt in [x0, x1] (monotone there).
 
     Fast path: Newton in x on D(x, wt) from the Hermite estimate, accepted only if it
     stays in the interval and the branch value at the result is wt (so it cannot have
-    jumped to a neighbouring branch). Otherwise a safeguarded Newton (bisection
+    jumped to a neighbouring branch). That last check is skipped when ``isolated``: no
+    other branch takes the interval's values of w there (:func:`_isolated`), so a root
+    at wt in the interval is this branch's. Otherwise a safeguarded Newton (bisection
     fallback) on g(x) = w_branch(x) - wt. Returns (x, dw/dx, converged, backward error).
     """
     if wt == w0:
         return x0, s0, True, 0.0
-    # Hermite estimate of x: bisection-safeguarded Newton on the cubic
-    lo, hi = x0, x1
-    incr = w1 > w0
-    xg = x0 + (x1 - x0) * (wt - w0) / (w1 - w0)
-    for _ in range(30):
-        hv, hd = _hermite(xg, x0, x1, w0, w1, s0, s1)
-        if (hv < wt) == incr:
-            lo = xg
-        else:
-            hi = xg
-        xn = xg - (hv - wt) / hd if hd != 0.0 else 0.5 * (lo + hi)
-        if not (lo < xn < hi):
-            xn = 0.5 * (lo + hi)
-        if abs(xn - xg) <= 1e-3 * rtol * (x1 - x0):
-            xg = xn
-            break
-        xg = xn
+    xg = _hermite_inverse(wt, x0, x1, w0, w1, s0, s1)
     # fast path
     x = xg
     xl = x  # where D, Dx, Dw were last evaluated
@@ -293,7 +368,13 @@ def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_to
             conv = True
             break
     span = x1 - x0
-    if conv and x0 - 1e-9 * span <= x <= x1 + 1e-9 * span:
+    if conv and isolated and x0 - X_SLACK * span <= x <= x1 + X_SLACK * span:
+        if abs(step) > 1e-14 * abs(x):  # slope and residual at the final x
+            xl = x
+            D, Dx, Dw = det3(x, wt, r, form, tab)
+        if Dw != 0.0:
+            return x, -Dx / Dw, True, _backward_error(xl, wt, D, Dx, Dw)
+    if conv and x0 - X_SLACK * span <= x <= x1 + X_SLACK * span:
         # Same branch? One Newton step in w from the branch's own (Hermite) value must land
         # on wt: from a guess that close it lands on the branch's root. If it does not,
         # the full iteration decides (a poor guess only costs time).
@@ -363,6 +444,39 @@ def _query_range(wq_sorted, w0, w1):
             np.searchsorted(wq_sorted, w0, side="right"))
 
 
+@numba.njit(cache=True)
+def _isolated(b, i, nodes_x, nodes_w, node_start, p_below, p_above, newton_tol):
+    """Whether no branch but b takes a value of w in the band of its node interval i
+    (nodes i, i+1) for any x of the interval (with X_SLACK).
+
+    Branches are ordered (w_{b-1} < w_b < w_{b+1} at every k > 0, and the lowest traced
+    branch is the lowest there is), so it is enough that the branch below stays under
+    the band and the branch above over it; each is monotone between its nodes, so its
+    nodes bound it. Branch b + 1 must be traced over the whole interval (the highest
+    traced branch never is isolated). Returns (isolated, p_below, p_above), the
+    neighbours' search positions for the next interval.
+    """
+    nb = node_start.shape[0] - 1
+    x0, x1 = nodes_x[i], nodes_x[i + 1]
+    slack = X_SLACK * (x1 - x0)
+    xa, xb = x0 - slack, x1 + slack
+    w_lo, w_hi = min(nodes_w[i], nodes_w[i + 1]), max(nodes_w[i], nodes_w[i + 1])
+    # the neighbours' node values are roots to newton_tol: a margin far above that
+    margin = 1e3 * newton_tol * max(1.0, w_hi)
+    if b + 1 >= nb:
+        return False, p_below, p_above
+    a_min, _, p_above, covered = _neighbour_span(nodes_x, nodes_w, node_start[b + 1], node_start[b + 2],
+                                                 p_above, xa, xb)
+    if not covered or a_min <= w_hi + margin:
+        return False, p_below, p_above
+    if b > 0:
+        _, b_max, p_below, covered = _neighbour_span(nodes_x, nodes_w, node_start[b - 1], node_start[b],
+                                                     p_below, xa, xb)
+        if not covered or b_max >= w_lo - margin:
+            return False, p_below, p_above
+    return True, p_below, p_above
+
+
 def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab, rtol,
                   newton_tol, maxit):
     """All roots at the sorted frequencies ``wq_sorted`` on every branch.
@@ -384,12 +498,19 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
     be = np.empty(total)
     n = 0
     for b in range(nb):
+        p_below = node_start[max(b - 1, 0)]
+        p_above = node_start[min(b + 1, nb - 1)]
         for i in range(node_start[b], node_start[b + 1] - 1):
             lo, hi = _query_range(wq_sorted, nodes_w[i], nodes_w[i + 1])
+            if hi == lo:
+                continue
+            isolated, p_below, p_above = _isolated(b, i, nodes_x, nodes_w, node_start, p_below,
+                                                   p_above, newton_tol)
             for q in range(lo, hi):
                 x, s, c, e = _solve_on_interval(wq_sorted[q], nodes_x[i], nodes_x[i + 1],
                                                 nodes_w[i], nodes_w[i + 1], nodes_s[i],
-                                                nodes_s[i + 1], r, form, tab, rtol, newton_tol, maxit)
+                                                nodes_s[i + 1], r, form, tab, rtol, newton_tol, maxit,
+                                                isolated)
                 qi[n] = q
                 br[n] = b
                 xr[n] = x
@@ -398,6 +519,32 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
                 be[n] = e
                 n += 1
     return qi, br, xr, sr, cv, be
+
+
+@numba.njit(cache=True)
+def order_by_query(query, x, n_queries):
+    """The permutation that orders roots by query index, then by x: a counting sort on
+    the query (what np.lexsort((x, query)) gives, without its two full sorts; the roots
+    of one query are few, so an insertion sort orders them by x)."""
+    count = np.zeros(n_queries + 1, dtype=np.int64)
+    for q in query:
+        count[q + 1] += 1
+    for q in range(n_queries):
+        count[q + 1] += count[q]
+    idx = np.empty(query.shape[0], dtype=np.int64)
+    fill = count[:-1].copy()
+    for i in range(query.shape[0]):
+        idx[fill[query[i]]] = i
+        fill[query[i]] += 1
+    for q in range(n_queries):
+        for a in range(count[q] + 1, count[q + 1]):
+            v = idx[a]
+            c = a - 1
+            while c >= count[q] and (x[idx[c]] > x[v] or (x[idx[c]] == x[v] and idx[c] > v)):
+                idx[c + 1] = idx[c]
+                c -= 1
+            idx[c + 1] = v
+    return idx
 
 
 def values_at_x(xq, nodes_x, nodes_w, nodes_s, node_start, r, form, tab, newton_tol, maxit):

@@ -20,7 +20,7 @@ import numba
 from . import _continuation as C
 from ._bessel_table import table_eval
 from ._continuation import (STATUS_CAPACITY, STATUS_OK, STATUS_RUNAWAY,  # noqa: F401 (re-exported)
-                            STATUS_STEP_UNDERFLOW, _backward_error, _hermite)
+                            STATUS_STEP_UNDERFLOW, _backward_error, _hermite, order_by_query)
 from ._determinant import combine, combine_nu0
 from ._flexural import combine_flexural
 from ._pipe_flexural import pipe_f_det
@@ -129,4 +129,4 @@ def family(form: int) -> types.SimpleNamespace:
 
 
 __all__ = ["family", "gazis_pipe_f", "det_rod", "det_pipe_l", "det_pipe_f", "det_pipe_thin", "_hermite",
-           "_backward_error"]
+           "_backward_error", "order_by_query"]

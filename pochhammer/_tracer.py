@@ -70,6 +70,12 @@ BACKWARD_TOL = 1e-10
 #: every step (about 16 bytes x steps x branches, growing as (omega a/c_s)^2) plus the
 #: roots. A call whose estimate exceeds it is refused up front with the numbers.
 MEMORY_LIMIT = 2 * 2**30
+#: The continuation's first sample storage per branch: TRACE_FIRST_STORAGE +
+#: TRACE_STORAGE_PER_W * (INCLUDE_FACTOR w_max + 1) steps, about 1.5x what L(0,n) of a
+#: solid rod needs; it doubles as needed (up to MEMORY_LIMIT), so this only sets how
+#: often it is copied.
+TRACE_FIRST_STORAGE = 256
+TRACE_STORAGE_PER_W = 16
 #: At w = omega a / c_s below this only L(0,1) (or F(1,1)) exists and the products of
 #: the determinant's terms (x^2 w^2 ~ w^4) would underflow; the root there is the
 #: Euler-Bernoulli series for F(1,1) (_f11_low), and for L(0,1) the Rayleigh-Love
@@ -88,7 +94,7 @@ RESCUE_DPS = 30
 RESCUE_SLOPE_TOL = 1e-4
 
 _STATUS_TEXT = {
-    K.STATUS_CAPACITY: "ran out of sample storage",
+    K.STATUS_CAPACITY: "its samples would need more than MEMORY_LIMIT",
     K.STATUS_STEP_UNDERFLOW: "could not separate two branches (step below MIN_STEP)",
     K.STATUS_RUNAWAY: "a branch never left the frequency window",
 }
@@ -120,18 +126,29 @@ def cutoffs_dimensionless(r: float, w_limit: float) -> np.ndarray:
 
     At k = 0 the determinant factorises into ``J1(w) = 0`` and
     ``2 J1(p) - p J0(p) / r = 0`` with ``p = w sqrt(r)`` (the frequency equation at k = 0).
+    Computed once per r up to the next power of two of ``w_limit`` (a read-only array).
     """
+    limit = 2.0 ** math.ceil(math.log2(max(float(w_limit), 8.0)))
+    w = _cutoffs_longitudinal(float(r), limit)
+    return w[w <= w_limit]
+
+
+@functools.lru_cache(maxsize=128)
+def _cutoffs_longitudinal(r: float, w_limit: float) -> np.ndarray:
     n = int(w_limit / math.pi) + 3
     fam_beta = special.jn_zeros(1, n)
     fam_beta = fam_beta[fam_beta <= w_limit]
-    return np.sort(np.concatenate([fam_beta, _cutoff_family_alpha(r, w_limit)]))
+    w = np.sort(np.concatenate([fam_beta, _cutoff_family_alpha(r, w_limit)]))
+    w.flags.writeable = False
+    return w
 
 
 def _branch_estimate(r: float, w_max: float, order: int = 0, eta: float = 0.0) -> tuple:
     """(branches traced, initial samples per branch) for frequencies up to w_max: the
     cutoffs of both k = 0 families are about pi / 1 and pi / sqrt(r) apart in w (for
     F(m,n) the plane-strain factor holds two interlaced families, so one more pi). The
-    sample count is the continuation's first storage size (``_trace``)."""
+    sample count is a generous bound on the continuation's steps, for the up-front memory
+    check (:func:`_check_memory`; the trace's own storage grows from less as needed)."""
     w_inc = INCLUDE_FACTOR * w_max + 1.0
     per_pi = (1.0 + math.sqrt(r) + (1.0 if order > 0 else 0.0)) / (1.0 - eta)  # a pipe: per wall
     return int(w_inc * per_pi / math.pi) + 3 + order // 2, 4096 + int(200 * w_inc)
@@ -445,19 +462,13 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
         x_cap += 2.5 * math.sqrt(math.sqrt(12.0) * w_inc / (c_plate * (1.0 - eta)))
     s_max = 1.5 * max(x_cap, w_inc) + 4.0
     tab = _table(r, eta, order, s_max)
-    _, cap = _branch_estimate(r, w_max, order, eta)
+    cap = TRACE_FIRST_STORAGE + int(TRACE_STORAGE_PER_W * w_inc)
     x0, w0, s0, c0 = _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta)
+    status, count, xs, W, S, end = K.family(form).trace(
+        r, form, x0, w0, s0, c0, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
+        GAP_FRACTION, NEWTON_TOL, MAX_ITER, cap, max(cap, int(MEMORY_LIMIT / (16 * w_start.size))),
+        x_cap, tab)
     kern = K.family(form)
-    for _ in range(6):
-        if 16.0 * cap * w_start.size > MEMORY_LIMIT:
-            raise TracerError(f"tracing {w_start.size} branches to omega a/c_s = {w_max:.6g} "
-                              f"would need more than MEMORY_LIMIT = {MEMORY_LIMIT / 2**30:.3g} GiB")
-        status, count, xs, W, S, end = kern.trace(
-            r, form, x0, w0, s0, c0, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
-            GAP_FRACTION, NEWTON_TOL, MAX_ITER, cap, x_cap, tab)
-        if status != K.STATUS_CAPACITY:
-            break
-        cap *= 4
     if status != K.STATUS_OK:
         x = xs[count - 1]
         act = W[count - 1][np.isfinite(W[count - 1])]
@@ -844,8 +855,8 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
         ws, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form, tab, rtol, NEWTON_TOL,
         int(maxiter))
     query = srt[qi]
-    reason = np.where(conv, "", f"Newton did not meet rtol={rtol:g} in maxiter={maxiter}"
-                      " iterations").astype(object)
+    reason = np.full(x.size, "", dtype=object)
+    reason[~conv] = f"Newton did not meet rtol={rtol:g} in maxiter={maxiter} iterations"
     apart = np.zeros(x.size, dtype=bool)  # solved in mpmath already: no rescue or polish
     if eta > 0.0:
         if order == 1:  # F(1,1) near the origin is solved apart, below
@@ -899,6 +910,6 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
                           f"{wq[i]:.12g}, k a = {x[i]:.12g}: {reason[i]} (pass strict=False to "
                           "keep it flagged)")
     # one root per (query, branch interval) by construction; order by query, then k
-    idx = np.lexsort((x, query))
+    idx = K.order_by_query(query, x, w.size)
     return Roots(query[idx], mode[idx] + 1, x[idx], wq[idx], slope[idx], conv[idx], res[idx],
                  br.cutoffs, reason[idx])
