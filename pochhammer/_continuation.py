@@ -31,8 +31,8 @@ STATUS_STEP_UNDERFLOW = 2  # the step fell below h_min: two roots could not be t
 STATUS_RUNAWAY = 3        # a branch never left the frequency window
 
 #: The functions compiled per family (each evaluates det3, or calls one that does).
-GENERIC = ("newton_w", "trace", "_branch_w", "_extremum", "branch_nodes", "_solve_on_interval",
-           "solve_queries", "values_at_x")
+GENERIC = ("newton_w", "trace", "trace_each", "verify_each", "_branch_w", "_extremum", "branch_nodes",
+           "_solve_on_interval", "solve_queries", "values_at_x")
 
 
 def det3(x, w, r, form, tab):
@@ -222,6 +222,146 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
     for b in range(nact):
         end[b] = j + 1
     return status, j + 1, xs, W, S, end
+
+
+@numba.njit(cache=True)
+def _grown_flat(xs, W, S, dev, rows):
+    """The per-branch storage with twice the rows, the first ``rows`` copied."""
+    cap = 2 * xs.shape[0]
+    out = (np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap))
+    out[0][:rows] = xs[:rows]
+    out[1][:rows] = W[:rows]
+    out[2][:rows] = S[:rows]
+    out[3][:rows] = dev[:rows]
+    return out
+
+
+def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_s, w_drop,
+               h_init, h_max, h_min, pred_tol, newton_tol, maxit, cap, cap_max, x_cap, tab):
+    """Trace each branch on its own steps, lowest first (:func:`trace`'s step control for
+    one branch, without its gap test, which :func:`verify_each` applies afterwards).
+
+    Lock-step tracing steps every branch at the smallest step any of them needs; here a
+    smooth branch takes long steps while its neighbour resolves a near-crossing.
+
+    Where it ends: a branch that is above ``w_drop`` and rising stays above it (what
+    :func:`trace` assumes when it drops one). Let x_out(b) be the first sample where
+    branch b is; its samples in the window lie before it. Branch b ends at its first
+    sample above w_drop and rising at or beyond x_out(b - 1): so it is traced over
+    every sample of branch b - 1 in the window (whose gap test needs it), and branch
+    b - 1 over every sample of b in the window (those lie before x_out(b - 1), as
+    w_b > w_{b-1}). Storage starts at ``cap`` samples and doubles when full, up to
+    ``cap_max``.
+
+    Returns (status, xs, W, S, dev, start): branch b owns samples ``start[b]:start[b+1]``
+    of ``xs`` (x), ``W`` (w), ``S`` (dw/dx) and ``dev`` (|corrector - predictor| of the
+    step that reached the sample, 0 at the first).
+    """
+    nb = w_start.shape[0]
+    xs = np.empty(cap)
+    W = np.empty(cap)
+    S = np.empty(cap)
+    dev = np.empty(cap)
+    start = np.zeros(nb + 1, dtype=np.int64)
+    n = 0
+    x_out_below = -math.inf
+    for b in range(nb):
+        x_out = math.inf
+        if n + 2 > xs.shape[0]:
+            if 2 * xs.shape[0] > cap_max:
+                return STATUS_CAPACITY, xs, W, S, dev, start
+            xs, W, S, dev = _grown_flat(xs, W, S, dev, n)
+        x = x_start
+        w = w_start[b]
+        s = slope_start[b]
+        curv = curv_start[b]
+        xs[n] = x
+        W[n] = w
+        S[n] = s
+        dev[n] = 0.0
+        n += 1
+        h = h_init
+        while True:
+            if n + 1 > xs.shape[0]:
+                if 2 * xs.shape[0] > cap_max:
+                    start[b + 1] = n
+                    return STATUS_CAPACITY, xs, W, S, dev, start
+                xs, W, S, dev = _grown_flat(xs, W, S, dev, n)
+            if x > x_cap:
+                start[b + 1] = n
+                return STATUS_RUNAWAY, xs, W, S, dev, start
+            xn = x + h
+            wp = w + s * h + 0.5 * curv * h * h
+            if b == 0 and pre_x.shape[0] > 1 and xn <= pre_x[-1]:
+                i = min(np.searchsorted(pre_x, xn) - 1, pre_x.shape[0] - 2)
+                i = max(i, 0)
+                wn, sn = _hermite(xn, pre_x[i], pre_x[i + 1], pre_w[i], pre_w[i + 1],
+                                  pre_s[i], pre_s[i + 1])
+                conv = True
+            else:
+                wn, conv, sn, _ = newton_w(xn, wp, r, form, tab, newton_tol, maxit)
+            err = abs(wn - wp) / pred_tol if conv else math.inf
+            # every branch has w > 0 for k > 0 (Newton can land on the mirror -w)
+            ok = conv and wn > 0.0
+            if not ok or err > 1.0:
+                h *= 0.5 if not ok else max(0.2, 0.9 * err ** (-1.0 / 3.0))
+                if h < h_min:
+                    start[b + 1] = n
+                    return STATUS_STEP_UNDERFLOW, xs, W, S, dev, start
+                continue
+            curv = (sn - s) / h
+            xs[n] = xn
+            W[n] = wn
+            S[n] = sn
+            dev[n] = abs(wn - wp)
+            n += 1
+            x, w, s = xn, wn, sn
+            if w > w_drop and s > 0.0:
+                x_out = min(x_out, x)
+                if x >= x_out_below:
+                    break
+            grow = 2.0 if err < 1e-3 else min(2.0, 0.9 * err ** (-1.0 / 3.0))
+            h = min(h_max, h * grow)
+        x_out_below = x_out
+        start[b + 1] = n
+    return STATUS_OK, xs, W, S, dev, start
+
+
+def verify_each(xs, W, S, dev, start, r, form, tab, gap_frac, margin, newton_tol, maxit):
+    """:func:`trace`'s acceptance test, applied afterwards to branches traced apart
+    (:func:`trace_each`): at every sample of every branch where a neighbouring branch is
+    traced, the branches are strictly ordered and the step's corrector moved at most
+    ``gap_frac`` of the distance to the neighbour.
+
+    The neighbour's value there is its cubic Hermite interpolant; where the test is
+    not passed by more than ``margin`` (w) on it, the neighbour is solved there by Newton
+    from the interpolant, which must land within ``margin``, and the test is applied to
+    that. Returns the index of the first sample that fails, or -1 if none does.
+    """
+    nb = start.shape[0] - 1
+    for b in range(nb):
+        for c in (b - 1, b + 1):
+            if c < 0 or c >= nb or start[c + 1] - start[c] < 2:
+                continue
+            lo, hi = start[c], start[c + 1]
+            p = lo
+            for j in range(start[b] + 1, start[b + 1]):
+                xn = xs[j]
+                if xn < xs[lo] or xn > xs[hi - 1]:
+                    continue  # the neighbour is not traced here (see trace_each)
+                while p + 2 < hi and xs[p + 1] < xn:
+                    p += 1
+                v, _ = _hermite(xn, xs[p], xs[p + 1], W[p], W[p + 1], S[p], S[p + 1])
+                gap = v - W[j] if c > b else W[j] - v
+                if gap - margin > 0.0 and dev[j] <= gap_frac * (gap - margin):
+                    continue
+                ve, conv, _, _ = newton_w(xn, v, r, form, tab, newton_tol, maxit)
+                if not conv or abs(ve - v) > margin:
+                    return j
+                gap = ve - W[j] if c > b else W[j] - ve
+                if not (gap > 0.0 and dev[j] <= gap_frac * gap):
+                    return j
+    return -1
 
 
 def _branch_w(x, x0, x1, w0, w1, s0, s1, r, form, tab, tol, maxit):
@@ -431,17 +571,65 @@ def _backward_error(x, w, D, Dx, Dw):
 
 
 @numba.njit(cache=True)
-def _query_range(wq_sorted, w0, w1):
-    """Indices [lo, hi) of the sorted queries whose root lies in a node interval.
+def _gallop(wq_sorted, v, p, right):
+    """np.searchsorted(wq_sorted, v, side) ("right" if ``right``), searched outward from
+    index p: galloping, then bisection in the last gap (a branch's node values change
+    little from node to node, so the answer is near the previous node's)."""
+    n = wq_sorted.shape[0]
+    p = min(max(p, 0), n)
+    # before(j): wq[j] lies before v's position
+    if p < n and (wq_sorted[p] <= v if right else wq_sorted[p] < v):
+        lo, step = p, 1  # wq[lo] before v: the answer is in (lo, n]
+        hi = lo + 1
+        while hi < n and (wq_sorted[hi] <= v if right else wq_sorted[hi] < v):
+            lo = hi
+            step *= 2
+            hi = lo + step
+        hi = min(hi, n)
+    else:
+        hi, step = p, 1  # wq[hi] not before v (or hi = n): the answer is in [0, hi]
+        lo = hi - 1
+        while lo >= 0 and not (wq_sorted[lo] <= v if right else wq_sorted[lo] < v):
+            hi = lo
+            step *= 2
+            lo = hi - step
+        lo = max(lo, -1)
+    # invariant: wq[lo] before v (or lo = -1), wq[hi] not before v (or hi = n)
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if wq_sorted[mid] <= v if right else wq_sorted[mid] < v:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+@numba.njit(cache=True)
+def _node_positions(wq_sorted, nodes_w, node_start):
+    """For every node, np.searchsorted(wq_sorted, its w) on the left and on the right."""
+    left = np.empty(nodes_w.shape[0], dtype=np.int64)
+    right = np.empty(nodes_w.shape[0], dtype=np.int64)
+    for b in range(node_start.shape[0] - 1):
+        p = np.searchsorted(wq_sorted, nodes_w[node_start[b]]) if node_start[b + 1] > node_start[b] else 0
+        for i in range(node_start[b], node_start[b + 1]):
+            p = _gallop(wq_sorted, nodes_w[i], p, False)
+            left[i] = p
+            right[i] = _gallop(wq_sorted, nodes_w[i], p, True)
+    return left, right
+
+
+@numba.njit(cache=True)
+def _query_count(nodes_w, left, right, i):
+    """How many of the sorted queries have their root in the node interval (i, i + 1),
+    from the nodes' positions among them (:func:`_node_positions`); the first is at
+    ``left[i]`` if w rises across it, else at ``right[i + 1]``.
 
     Half-open in x: a query equal to the interval's first node value belongs to it, one
     equal to its last node value to the next interval (so no root is counted twice).
     """
-    if w1 > w0:
-        return (np.searchsorted(wq_sorted, w0, side="left"),
-                np.searchsorted(wq_sorted, w1, side="left"))
-    return (np.searchsorted(wq_sorted, w1, side="right"),
-            np.searchsorted(wq_sorted, w0, side="right"))
+    if nodes_w[i + 1] > nodes_w[i]:
+        return left[i + 1] - left[i]
+    return right[i] - right[i + 1]
 
 
 @numba.njit(cache=True)
@@ -485,11 +673,11 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
     (query index, branch, x, dw/dx, converged, backward error).
     """
     nb = node_start.shape[0] - 1
+    left, right = _node_positions(wq_sorted, nodes_w, node_start)
     total = 0
     for b in range(nb):
         for i in range(node_start[b], node_start[b + 1] - 1):
-            lo, hi = _query_range(wq_sorted, nodes_w[i], nodes_w[i + 1])
-            total += hi - lo
+            total += _query_count(nodes_w, left, right, i)
     qi = np.empty(total, dtype=np.int64)
     br = np.empty(total, dtype=np.int64)
     xr = np.empty(total)
@@ -501,9 +689,13 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
         p_below = node_start[max(b - 1, 0)]
         p_above = node_start[min(b + 1, nb - 1)]
         for i in range(node_start[b], node_start[b + 1] - 1):
-            lo, hi = _query_range(wq_sorted, nodes_w[i], nodes_w[i + 1])
-            if hi == lo:
+            count = _query_count(nodes_w, left, right, i)
+            if count == 0:
                 continue
+            # (a scalar count, not a (lo, hi) pair: a tuple-returning call here cost 25 ns
+            # per interval, a third of W4's root queries)
+            lo = left[i] if nodes_w[i + 1] > nodes_w[i] else right[i + 1]
+            hi = lo + count
             isolated, p_below, p_above = _isolated(b, i, nodes_x, nodes_w, node_start, p_below,
                                                    p_above, newton_tol)
             for q in range(lo, hi):
@@ -523,9 +715,11 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
 
 @numba.njit(cache=True)
 def order_by_query(query, x, n_queries):
-    """The permutation that orders roots by query index, then by x: a counting sort on
-    the query (what np.lexsort((x, query)) gives, without its two full sorts; the roots
-    of one query are few, so an insertion sort orders them by x)."""
+    """The permutation that orders roots by query index, then by x (ties by index): what
+    np.lexsort((x, query)) gives, by a counting sort on the query and an insertion sort
+    by x within each query. The roots come branch by branch, and at one frequency a
+    higher branch mostly has the smaller k, so each query's roots are placed last one
+    first: nearly in order already, which is where an insertion sort is fast."""
     count = np.zeros(n_queries + 1, dtype=np.int64)
     for q in query:
         count[q + 1] += 1
@@ -533,7 +727,7 @@ def order_by_query(query, x, n_queries):
         count[q + 1] += count[q]
     idx = np.empty(query.shape[0], dtype=np.int64)
     fill = count[:-1].copy()
-    for i in range(query.shape[0]):
+    for i in range(query.shape[0] - 1, -1, -1):
         idx[fill[query[i]]] = i
         fill[query[i]] += 1
     for q in range(n_queries):

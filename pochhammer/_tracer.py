@@ -76,6 +76,15 @@ MEMORY_LIMIT = 2 * 2**30
 #: often it is copied.
 TRACE_FIRST_STORAGE = 256
 TRACE_STORAGE_PER_W = 16
+#: Trace each branch on its own steps (pochhammer._continuation.trace_each) and apply
+#: the lock-step acceptance test afterwards; False: lock-step only (every branch at the
+#: smallest step any needs, which grows as (omega a/c_s)^2). A branch set that fails the
+#: test is traced again in lock-step, so this changes the cost, never the guarantee.
+TRACE_EACH = True
+#: That test reads the neighbouring branch from its cubic Hermite interpolant, trusted
+#: to within this (in w; the interpolant's error is below the step's predictor error,
+#: PREDICTOR_TOL); closer calls are settled by solving the neighbour there.
+VERIFY_MARGIN = 10 * PREDICTOR_TOL
 #: At w = omega a / c_s below this only L(0,1) (or F(1,1)) exists and the products of
 #: the determinant's terms (x^2 w^2 ~ w^4) would underflow; the root there is the
 #: Euler-Bernoulli series for F(1,1) (_f11_low), and for L(0,1) the Rayleigh-Love
@@ -165,6 +174,7 @@ class _Branches:
     nodes_s: np.ndarray
     node_start: np.ndarray
     cutoffs: np.ndarray  # w at x = 0 of every traced branch (0 for L(0,1))
+    lock_step: bool = False  # traced in lock-step (TRACE_EACH off, or its test failed)
 
 
 def _form(r: float, order: int = 0, eta: float = 0.0) -> int:
@@ -463,22 +473,35 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
     s_max = 1.5 * max(x_cap, w_inc) + 4.0
     tab = _table(r, eta, order, s_max)
     cap = TRACE_FIRST_STORAGE + int(TRACE_STORAGE_PER_W * w_inc)
+    cap_max = max(cap, int(MEMORY_LIMIT / (16 * w_start.size)))
     x0, w0, s0, c0 = _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta)
-    status, count, xs, W, S, end = K.family(form).trace(
-        r, form, x0, w0, s0, c0, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
-        GAP_FRACTION, NEWTON_TOL, MAX_ITER, cap, max(cap, int(MEMORY_LIMIT / (16 * w_start.size))),
-        x_cap, tab)
     kern = K.family(form)
-    if status != K.STATUS_OK:
-        x = xs[count - 1]
-        act = W[count - 1][np.isfinite(W[count - 1])]
-        wall = _WALL_TEXT.format(eta=eta) if K.gazis_pipe_f(form) else ""
-        raise TracerError(f"tracing failed: {_STATUS_TEXT.get(status, status)} at x = k a = {x:.6g}"
-                          f" (branch values w = omega a/c_s = {np.array2string(act, precision=6)}){wall}")
+    samples = None
+    if TRACE_EACH:
+        # each branch on its own steps, then the lock-step acceptance test on every sample;
+        # where anything fails, the lock-step trace decides (and reports)
+        status, xs, W, S, dev, first = kern.trace_each(
+            r, form, x0, w0, s0, c0, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
+            NEWTON_TOL, MAX_ITER, cap * w_start.size, cap_max * w_start.size, x_cap, tab)
+        if status == K.STATUS_OK and kern.verify_each(xs, W, S, dev, first, r, form, tab, GAP_FRACTION,
+                                                     VERIFY_MARGIN, NEWTON_TOL, MAX_ITER) < 0:
+            samples = [(xs[first[b]:first[b + 1]], W[first[b]:first[b + 1]], S[first[b]:first[b + 1]],
+                        int(first[b + 1] - first[b])) for b in range(w_start.size)]
+    lock_step = samples is None
+    if lock_step:
+        status, count, xs, W, S, end = kern.trace(
+            r, form, x0, w0, s0, c0, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
+            GAP_FRACTION, NEWTON_TOL, MAX_ITER, cap, cap_max, x_cap, tab)
+        if status != K.STATUS_OK:
+            x = xs[count - 1]
+            act = W[count - 1][np.isfinite(W[count - 1])]
+            wall = _WALL_TEXT.format(eta=eta) if K.gazis_pipe_f(form) else ""
+            raise TracerError(f"tracing failed: {_STATUS_TEXT.get(status, status)} at x = k a = {x:.6g}"
+                              f" (branch values w = omega a/c_s = {np.array2string(act, precision=6)}){wall}")
+        samples = [(xs, W[:, b], S[:, b], int(end[b])) for b in range(w_start.size)]
     nx, nw, ns, starts = [], [], [], [0]
-    for b in range(w_start.size):
-        bx, bw, bs, ok = kern.branch_nodes(xs, W[:, b], S[:, b], int(end[b]), r, form, tab, rtol,
-                                           NEWTON_TOL, MAX_ITER)
+    for b, (bxs, bW, bS, count_b) in enumerate(samples):
+        bx, bw, bs, ok = kern.branch_nodes(bxs, bW, bS, count_b, r, form, tab, rtol, NEWTON_TOL, MAX_ITER)
         if x0 > 0.0:  # traced from X_SPLIT: the cutoff itself is the first node
             bx = np.concatenate([[0.0], bx])
             bw = np.concatenate([[w_start[b]], bw])
@@ -491,7 +514,7 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
         ns.append(bs)
         starts.append(starts[-1] + bx.size)
     return _Branches(r, w_max, np.concatenate(nx), np.concatenate(nw), np.concatenate(ns),
-                     np.asarray(starts, dtype=np.int64), all_cut), tab
+                     np.asarray(starts, dtype=np.int64), all_cut, lock_step), tab
 
 
 @dataclass(frozen=True)

@@ -118,3 +118,79 @@ def test_the_trace_grows_its_storage_without_changing_a_sample(order, eta):
     for name in ("nodes_x", "nodes_w", "nodes_s", "node_start"):
         assert np.array_equal(getattr(big, name), getattr(small, name))
     assert big.nodes_x.size > 100 and math.isfinite(big.nodes_w.sum())
+
+
+def test_node_positions_are_searchsorted_positions():
+    rng = np.random.default_rng(5)
+    wq = np.sort(np.concatenate([rng.uniform(0.0, 10.0, 300), [2.5, 2.5, 2.5, 7.0]]))
+    # branches that rise, fall and jump, with node values on, between and beyond the queries
+    nw = np.concatenate([np.cumsum(rng.normal(0.0, 0.3, 200)) + 5.0, rng.uniform(-1.0, 11.0, 50),
+                         [2.5, 2.5, 7.0, -3.0, 13.0, 2.5]])
+    starts = np.array([0, 200, 250, nw.size], dtype=np.int64)
+    left, right = C._node_positions(wq, nw, starts)
+    assert np.array_equal(left, np.searchsorted(wq, nw, "left"))
+    assert np.array_equal(right, np.searchsorted(wq, nw, "right"))
+
+
+def _each(r, w_max, order=0, eta=0.0):
+    """The per-branch samples of _trace's first stage, and what verify_each needs."""
+    form = T._form(r, order, eta)
+    kern = K.family(form)
+    w_inc = T.INCLUDE_FACTOR * w_max + 1.0
+    cut = T.cutoffs_dimensionless(r, w_inc)
+    w0 = np.concatenate([[0.0], cut])
+    s0 = np.zeros_like(w0)
+    s0[0] = math.sqrt(2.0 * (1.0 + T.poisson_ratio_of(r)))
+    tab = T._table(r, eta, order, 4.0 * w_inc + 10.0)
+    e = np.empty(0)
+    status, xs, W, S, dev, first = kern.trace_each(
+        r, form, 0.0, w0, s0, np.zeros_like(w0), e, e, e, w_max * (1 + 1e-12), 1e-3, T.MAX_STEP,
+        T.MIN_STEP, T.PREDICTOR_TOL, T.NEWTON_TOL, T.MAX_ITER, 64, 10**8, 10.0 * w_inc, tab)
+    assert status == K.STATUS_OK
+    return kern, form, tab, xs, W, S, dev, first
+
+
+def test_verification_passes_the_traced_branches_and_catches_a_jump():
+    r = speed_ratio_squared(0.3)
+    kern, form, tab, xs, W, S, dev, first = _each(r, 20.0)
+    args = (r, form, tab, T.GAP_FRACTION, T.VERIFY_MARGIN, T.NEWTON_TOL, T.MAX_ITER)
+    assert kern.verify_each(xs, W, S, dev, first, *args) == -1
+    # branch 2 (L(0,3)) "steps onto" branch 3 from its 20th sample on, as a trace that
+    # jumped at a near-crossing would: its samples are branch 3's values there
+    b, j0 = 2, first[2] + 20
+    Wj, Sj = W.copy(), S.copy()
+    for j in range(j0, first[b + 1]):
+        lo, hi = first[b + 1], first[b + 2]
+        if not xs[lo] <= xs[j] <= xs[hi - 1]:
+            break
+        p = lo + np.searchsorted(xs[lo:hi], xs[j]) - 1
+        p = min(max(p, lo), hi - 2)
+        Wj[j], Sj[j] = C._hermite(xs[j], xs[p], xs[p + 1], W[p], W[p + 1], S[p], S[p + 1])
+    bad = kern.verify_each(xs, Wj, Sj, dev, first, *args)
+    assert first[b] <= bad and (bad >= j0 or bad >= first[b + 1])
+
+
+@pytest.mark.parametrize("nu,order,eta,w_max", [
+    (0.3, 0, 0.0, 60.0), (3e-5, 0, 0.0, 20.0), (-0.99, 0, 0.0, 20.0), (0.49, 0, 0.0, 40.0),
+    (0.3, 1, 0.0, 30.0), (0.3, 3, 0.0, 30.0), (0.3, 0, 0.5, 30.0), (0.3, 1, 0.5, 20.0),
+    (-0.5, 2, 0.9, 20.0), (0.3, 1, 0.97, 10.0)])
+def test_each_branch_on_its_own_steps_gives_the_lock_step_roots(nu, order, eta, w_max):
+    r = speed_ratio_squared(nu)
+    w = np.linspace(0.01, w_max, 400)
+    try:
+        T.TRACE_EACH = False
+        ref = T.solve_roots(r, w, order=order, eta=eta)
+    finally:
+        T.TRACE_EACH = True
+    got = T.solve_roots(r, w, order=order, eta=eta)
+    assert np.array_equal(got.query, ref.query) and np.array_equal(got.mode, ref.mode)
+    assert got.converged.all() and ref.converged.all()
+    assert np.max(np.abs(got.x - ref.x) / np.maximum(ref.x, 1e-300)) <= 4e-12
+    assert np.max(np.abs(got.slope - ref.slope)) <= 1e-10
+
+
+def test_the_study_range_is_traced_branch_by_branch():
+    # the point of trace_each: that its test passes where nothing is hard
+    for nu, w_max in ((0.3, 20.0), (0.3, 200.0), (0.25, 50.0)):
+        br, _ = T._trace(speed_ratio_squared(nu), w_max, rtol=1e-12)
+        assert not br.lock_step
