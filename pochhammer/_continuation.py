@@ -299,7 +299,13 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
                                   pre_s[i], pre_s[i + 1])
                 conv = True
             else:
-                wn, conv, sn, _ = newton_w(xn, wp, r, form, tab, newton_tol, maxit)
+                w_start_n = wp
+                if n - start[b] >= 2:
+                    # Newton starts from the cubic through the last two samples (values
+                    # and slopes), closer than the quadratic predictor the step control
+                    # measures against: one Newton step fewer where the steps are long
+                    w_start_n, _ = _hermite(xn, xs[n - 2], xs[n - 1], W[n - 2], W[n - 1], S[n - 2], S[n - 1])
+                wn, conv, sn, _ = newton_w(xn, w_start_n, r, form, tab, newton_tol, maxit)
             err = abs(wn - wp) / pred_tol if conv else math.inf
             # every branch has w > 0 for k > 0 (Newton can land on the mirror -w)
             ok = conv and wn > 0.0
