@@ -31,7 +31,7 @@ STATUS_STEP_UNDERFLOW = 2  # the step fell below h_min: two roots could not be t
 STATUS_RUNAWAY = 3        # a branch never left the frequency window
 
 #: The functions compiled per family (each evaluates det3, or calls one that does).
-GENERIC = ("newton_w", "trace", "trace_each", "verify_each", "_branch_w", "_extremum", "branch_nodes",
+GENERIC = ("newton_w", "trace", "_gap_ok", "trace_each", "verify_each", "_branch_w", "_extremum", "branch_nodes",
            "_solve_on_interval", "solve_queries", "values_at_x")
 
 
@@ -236,10 +236,38 @@ def _grown_flat(xs, W, S, dev, rows):
     return out
 
 
+def _gap_ok(xs, W, S, lo, hi, p, xn, wn, dev_j, above, gap_frac, margin, r, form, tab, newton_tol, maxit):
+    """:func:`trace`'s gap test of a sample (xn, wn), reached by a corrector move dev_j,
+    against a neighbouring branch traced in samples ``lo:hi`` (``above``: the branch
+    above): strictly ordered, and dev_j at most gap_frac of the gap.
+
+    The neighbour's value is its cubic Hermite interpolant, trusted to ``margin`` (in w);
+    closer calls solve the neighbour at xn by Newton from it, which must land within the
+    margin. Returns the neighbour's search position for the next, larger xn (start with
+    ``lo``) if the sample passes or the neighbour is not traced at xn, and -1 if it fails.
+    """
+    if hi - lo < 2 or xn < xs[lo] or xn > xs[hi - 1]:
+        return p
+    while p + 2 < hi and xs[p + 1] < xn:
+        p += 1
+    v, _ = _hermite(xn, xs[p], xs[p + 1], W[p], W[p + 1], S[p], S[p + 1])
+    gap = v - wn if above else wn - v
+    if gap - margin > 0.0 and dev_j <= gap_frac * (gap - margin):
+        return p
+    ve, conv, _, _ = newton_w(xn, v, r, form, tab, newton_tol, maxit)
+    if not conv or abs(ve - v) > margin:
+        return -1
+    gap = ve - wn if above else wn - ve
+    if not (gap > 0.0 and dev_j <= gap_frac * gap):
+        return -1
+    return p
+
+
 def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_s, w_drop,
-               h_init, h_max, h_min, pred_tol, newton_tol, maxit, cap, cap_max, x_cap, tab):
+               h_init, h_max, h_min, pred_tol, gap_frac, margin, newton_tol, maxit, cap, cap_max, x_cap, tab):
     """Trace each branch on its own steps, lowest first (:func:`trace`'s step control for
-    one branch, without its gap test, which :func:`verify_each` applies afterwards).
+    one branch, and its gap test against the branch below, already traced: :func:`_gap_ok`;
+    :func:`verify_each` applies both sides' tests afterwards).
 
     Lock-step tracing steps every branch at the smallest step any of them needs; here a
     smooth branch takes long steps while its neighbour resolves a near-crossing.
@@ -281,6 +309,7 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
         dev[n] = 0.0
         n += 1
         h = h_init
+        p_below = start[b - 1] if b > 0 else 0
         while True:
             if n + 1 > xs.shape[0]:
                 if 2 * xs.shape[0] > cap_max:
@@ -309,6 +338,11 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
             err = abs(wn - wp) / pred_tol if conv else math.inf
             # every branch has w > 0 for k > 0 (Newton can land on the mirror -w)
             ok = conv and wn > 0.0
+            if ok and err <= 1.0 and b > 0:
+                q = _gap_ok(xs, W, S, start[b - 1], start[b], p_below, xn, wn, abs(wn - wp), False,
+                            gap_frac, margin, r, form, tab, newton_tol, maxit)
+                ok = q >= 0
+                p_below = q if ok else p_below
             if not ok or err > 1.0:
                 h *= 0.5 if not ok else max(0.2, 0.9 * err ** (-1.0 / 3.0))
                 if h < h_min:
@@ -337,35 +371,19 @@ def verify_each(xs, W, S, dev, start, r, form, tab, gap_frac, margin, newton_tol
     """:func:`trace`'s acceptance test, applied afterwards to branches traced apart
     (:func:`trace_each`): at every sample of every branch where a neighbouring branch is
     traced, the branches are strictly ordered and the step's corrector moved at most
-    ``gap_frac`` of the distance to the neighbour.
-
-    The neighbour's value there is its cubic Hermite interpolant; where the test is
-    not passed by more than ``margin`` (w) on it, the neighbour is solved there by Newton
-    from the interpolant, which must land within ``margin``, and the test is applied to
-    that. Returns the index of the first sample that fails, or -1 if none does.
+    ``gap_frac`` of the distance to the neighbour (:func:`_gap_ok`, with ``margin``).
+    Returns the index of the first sample that fails, or -1 if none does.
     """
     nb = start.shape[0] - 1
     for b in range(nb):
         for c in (b - 1, b + 1):
-            if c < 0 or c >= nb or start[c + 1] - start[c] < 2:
+            if c < 0 or c >= nb:
                 continue
-            lo, hi = start[c], start[c + 1]
-            p = lo
+            p = start[c]
             for j in range(start[b] + 1, start[b + 1]):
-                xn = xs[j]
-                if xn < xs[lo] or xn > xs[hi - 1]:
-                    continue  # the neighbour is not traced here (see trace_each)
-                while p + 2 < hi and xs[p + 1] < xn:
-                    p += 1
-                v, _ = _hermite(xn, xs[p], xs[p + 1], W[p], W[p + 1], S[p], S[p + 1])
-                gap = v - W[j] if c > b else W[j] - v
-                if gap - margin > 0.0 and dev[j] <= gap_frac * (gap - margin):
-                    continue
-                ve, conv, _, _ = newton_w(xn, v, r, form, tab, newton_tol, maxit)
-                if not conv or abs(ve - v) > margin:
-                    return j
-                gap = ve - W[j] if c > b else W[j] - ve
-                if not (gap > 0.0 and dev[j] <= gap_frac * gap):
+                p = _gap_ok(xs, W, S, start[c], start[c + 1], p, xs[j], W[j], dev[j], c > b, gap_frac,
+                            margin, r, form, tab, newton_tol, maxit)
+                if p < 0:
                     return j
     return -1
 

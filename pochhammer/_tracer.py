@@ -487,7 +487,8 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
         # where anything fails, the lock-step trace decides (and reports)
         status, xs, W, S, dev, first = kern.trace_each(
             r, form, x0, w0, s0, c0, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
-            NEWTON_TOL, MAX_ITER, cap * w_start.size, cap_max * w_start.size, x_cap, tab)
+            GAP_FRACTION, VERIFY_MARGIN, NEWTON_TOL, MAX_ITER, cap * w_start.size, cap_max * w_start.size,
+            x_cap, tab)
         if status == K.STATUS_OK and kern.verify_each(xs, W, S, dev, first, r, form, tab, GAP_FRACTION,
                                                      VERIFY_MARGIN, NEWTON_TOL, MAX_ITER) < 0:
             samples = [(xs[first[b]:first[b + 1]], W[first[b]:first[b + 1]], S[first[b]:first[b + 1]],

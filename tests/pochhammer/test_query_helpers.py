@@ -145,7 +145,8 @@ def _each(r, w_max, order=0, eta=0.0):
     e = np.empty(0)
     status, xs, W, S, dev, first = kern.trace_each(
         r, form, 0.0, w0, s0, np.zeros_like(w0), e, e, e, w_max * (1 + 1e-12), 1e-3, T.MAX_STEP,
-        T.MIN_STEP, T.PREDICTOR_TOL, T.NEWTON_TOL, T.MAX_ITER, 64, 10**8, 10.0 * w_inc, tab)
+        T.MIN_STEP, T.PREDICTOR_TOL, T.GAP_FRACTION, T.VERIFY_MARGIN, T.NEWTON_TOL, T.MAX_ITER, 64, 10**8,
+        10.0 * w_inc, tab)
     assert status == K.STATUS_OK
     return kern, form, tab, xs, W, S, dev, first
 
@@ -173,7 +174,7 @@ def test_verification_passes_the_traced_branches_and_catches_a_jump():
 @pytest.mark.parametrize("nu,order,eta,w_max", [
     (0.3, 0, 0.0, 60.0), (3e-5, 0, 0.0, 20.0), (-0.99, 0, 0.0, 20.0), (0.49, 0, 0.0, 40.0),
     (0.3, 1, 0.0, 30.0), (0.3, 3, 0.0, 30.0), (0.3, 0, 0.5, 30.0), (0.3, 1, 0.5, 20.0),
-    (-0.5, 2, 0.9, 20.0), (0.3, 1, 0.97, 10.0)])
+    (-0.5, 2, 0.9, 20.0), (0.3, 1, 0.97, 10.0), (0.3, 0, 0.5, 100.0)])
 def test_each_branch_on_its_own_steps_gives_the_lock_step_roots(nu, order, eta, w_max):
     r = speed_ratio_squared(nu)
     w = np.linspace(0.01, w_max, 400)
@@ -187,6 +188,13 @@ def test_each_branch_on_its_own_steps_gives_the_lock_step_roots(nu, order, eta, 
     assert got.converged.all() and ref.converged.all()
     assert np.max(np.abs(got.x - ref.x) / np.maximum(ref.x, 1e-300)) <= 4e-12
     assert np.max(np.abs(got.slope - ref.slope)) <= 1e-10
+
+
+def test_where_a_lone_branch_would_jump_the_lock_step_trace_is_used():
+    # the pipe's L(0,n) at eta 0.5 to w 100: a lower branch steps onto the curve of the
+    # one above, the next branch cannot pass it, and the whole set is traced in lock-step
+    br, _ = T._trace(speed_ratio_squared(0.3), 100.0, rtol=1e-12, eta=0.5)
+    assert br.lock_step
 
 
 def test_the_study_range_is_traced_branch_by_branch():
