@@ -109,6 +109,15 @@ def _grown(xs, W, S, rows):
     return xs2, W2, S2
 
 
+@numba.njit(cache=True)
+def _pre_value(x, pre_x, pre_w, pre_s):
+    """Branch 0's value and slope at x <= pre_x[-1] from its given nodes (cubic Hermite):
+    F(1,1) near the origin, from mpmath."""
+    i = min(np.searchsorted(pre_x, x) - 1, pre_x.shape[0] - 2)
+    i = max(i, 0)
+    return _hermite(x, pre_x[i], pre_x[i + 1], pre_w[i], pre_w[i + 1], pre_s[i], pre_s[i + 1])
+
+
 def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_s, w_drop, h_init,
           h_max, h_min, pred_tol, gap_frac, newton_tol, maxit, cap, cap_max, x_cap, tab):
     """Trace all branches together (lock-step in x) from their values at ``x_start``
@@ -165,10 +174,7 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
             wp = W[j, b] + S[j, b] * h + 0.5 * curv[b] * h * h
             wpred[b] = wp
             if b == 0 and pre_x.shape[0] > 1 and xn <= pre_x[-1]:
-                i = min(np.searchsorted(pre_x, xn) - 1, pre_x.shape[0] - 2)
-                i = max(i, 0)
-                wn, sn = _hermite(xn, pre_x[i], pre_x[i + 1], pre_w[i], pre_w[i + 1],
-                                  pre_s[i], pre_s[i + 1])
+                wn, sn = _pre_value(xn, pre_x, pre_w, pre_s)
                 conv = True
             else:
                 wn, conv, sn, _ = newton_w(xn, wp, r, form, tab, newton_tol, maxit)
@@ -322,10 +328,7 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
             xn = x + h
             wp = w + s * h + 0.5 * curv * h * h
             if b == 0 and pre_x.shape[0] > 1 and xn <= pre_x[-1]:
-                i = min(np.searchsorted(pre_x, xn) - 1, pre_x.shape[0] - 2)
-                i = max(i, 0)
-                wn, sn = _hermite(xn, pre_x[i], pre_x[i + 1], pre_w[i], pre_w[i + 1],
-                                  pre_s[i], pre_s[i + 1])
+                wn, sn = _pre_value(xn, pre_x, pre_w, pre_s)
                 conv = True
             else:
                 w_start_n = wp

@@ -76,15 +76,17 @@ BACKWARD_TOL = 1e-10
 #: roots. A call whose estimate exceeds it is refused up front with the numbers.
 MEMORY_LIMIT = 2 * 2**30
 #: The continuation's first sample storage per branch: TRACE_FIRST_STORAGE +
-#: TRACE_STORAGE_PER_W * (INCLUDE_FACTOR w_max + 1) steps, about 1.5x what L(0,n) of a
-#: solid rod needs; it doubles as needed (up to MEMORY_LIMIT), so this only sets how
-#: often it is copied.
+#: TRACE_STORAGE_PER_W * (INCLUDE_FACTOR w_max + 1) steps (the lock-step trace of a
+#: solid rod's L(0,n) needed 272 of 672 at w_max = 20, 3799 of 4272 at 200, with MAX_STEP
+#: 0.1); it doubles as needed (up to MEMORY_LIMIT), so this only sets how often it is
+#: copied.
 TRACE_FIRST_STORAGE = 256
 TRACE_STORAGE_PER_W = 16
-#: Trace each branch on its own steps (pochhammer._continuation.trace_each) and apply
-#: the lock-step acceptance test afterwards; False: lock-step only (every branch at the
-#: smallest step any needs, which grows as (omega a/c_s)^2). A branch set that fails the
-#: test is traced again in lock-step, so this changes the cost, never the guarantee.
+#: Trace each branch on its own steps, lowest first, with the lock-step gap test
+#: against the branch below (pochhammer._continuation.trace_each), then the test on
+#: both sides of every sample (verify_each); False: lock-step only (every branch at the
+#: smallest step any needs). A branch set that fails is traced again in lock-step, so
+#: this changes the cost, never the guarantee.
 TRACE_EACH = True
 #: That test reads the neighbouring branch from its cubic Hermite interpolant, trusted
 #: to within this (in w; the interpolant's error is below the step's predictor error,
@@ -487,8 +489,8 @@ def _trace(r: float, w_max: float, *, rtol: float, order: int = 0, eta: float = 
         # where anything fails, the lock-step trace decides (and reports)
         status, xs, W, S, dev, first = kern.trace_each(
             r, form, x0, w0, s0, c0, *pre, w_drop, 1e-3, MAX_STEP, MIN_STEP, PREDICTOR_TOL,
-            GAP_FRACTION, VERIFY_MARGIN, NEWTON_TOL, MAX_ITER, cap * w_start.size, cap_max * w_start.size,
-            x_cap, tab)
+            GAP_FRACTION, VERIFY_MARGIN, NEWTON_TOL, MAX_ITER, cap * w_start.size,
+            cap_max * w_start.size // 2, x_cap, tab)  # (32 bytes a sample: x, w, slope, move)
         if status == K.STATUS_OK and kern.verify_each(xs, W, S, dev, first, r, form, tab, GAP_FRACTION,
                                                      VERIFY_MARGIN, NEWTON_TOL, MAX_ITER) < 0:
             samples = [(xs[first[b]:first[b + 1]], W[first[b]:first[b + 1]], S[first[b]:first[b + 1]],
