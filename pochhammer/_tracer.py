@@ -16,6 +16,7 @@ from scipy import special
 from scipy.optimize import brentq
 
 from . import _kernels as K
+from ._f11_origin import Z_MAX, f11_det, f11_noise
 from ._bessel_table import bessel_table
 from ._determinant import combine
 from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
@@ -796,16 +797,48 @@ def hutchinson_a2(nu: float) -> float:
     return (1.0 + 2.0 * (1.0 + nu) / kappa) / 8.0
 
 
+def _f11_origin_root(r: float, wt: float, x0: float, rtol: float, maxiter: int):
+    """F(1,1) of the solid rod at w = wt from its 3x3 over w^2 (:mod:`pochhammer._f11_origin`,
+    free of the cancellation near the origin), by Newton's method in x from x0: (x, dw/dx,
+    backward error), or None where that does not resolve the root to rtol (its rounding
+    bound f11_noise above rtol), does not converge, or lands more than 20 % from x0."""
+    x = x0
+    conv = False
+    for _ in range(maxiter):
+        D, Dx, _ = f11_det(x, wt, r)
+        if Dx == 0.0 or not math.isfinite(D):
+            return None
+        step = D / Dx
+        x -= step
+        if abs(step) <= rtol * abs(x):
+            conv = True
+            break
+    if not (conv and x > 0.0 and abs(x - x0) <= 0.2 * x0):
+        return None
+    X, u = x * x, wt * wt
+    if not (max(abs(r * u - X), abs(u - X)) <= Z_MAX and f11_noise(x, wt, r) <= rtol):
+        return None
+    D, Dx, Dw = f11_det(x, wt, r)
+    den = abs(x * Dx) + abs(wt * Dw)
+    res = abs(D) / den if den > 0.0 else math.inf
+    if not (Dw != 0.0 and res <= max(BACKWARD_TOL, rtol)):
+        return None
+    return x, -Dx / Dw, res
+
+
 def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None = None,
              eta: float = 0.0):
     """F(1,1) at the frequencies ``wt`` below the x where the double-precision
     determinant is trusted (:func:`_f11_start`): towards the origin it loses about
     3-4 log10(1/x) digits more than elsewhere, since its P and SV fields become dependent
     as omega -> 0 and w ~ x^2 is far smaller than x there. Where x <= X_SERIES_FLEXURAL
-    the Euler-Bernoulli series with Hutchinson's second order; elsewhere Newton in mpmath
-    from ``guess`` (the double-precision root, if given and positive: near x_d it is
-    good to ~1e-13, so one or two steps do) or from the mpmath nodes of the branch, with
-    enough digits for the cancellation. Returns (x, dw/dx, converged, residual, reason)."""
+    the Euler-Bernoulli series with Hutchinson's second order; elsewhere, for the solid
+    rod in double precision, the 3x3 over w^2 without that cancellation where it resolves
+    the root to rtol (:func:`_f11_origin_root`: down to k a ~ 0.01 at rtol 1e-12); the rest
+    by Newton in mpmath from ``guess`` (the double-precision root, if given and positive:
+    near x_d it is good to ~1e-13, so one or two steps do) or from the mpmath nodes of the
+    branch, with enough digits for the cancellation. Returns (x, dw/dx, converged,
+    residual, reason)."""
     nu = poisson_ratio_of(r)
     c0 = math.sqrt(2.0 * (1.0 + nu))
     a2 = hutchinson_a2(nu)
@@ -826,6 +859,11 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
         x0 = float(np.interp(math.sqrt(wt[i]), np.sqrt(pw), px))  # x ~ sqrt(w) near 0
         if guess is not None and np.isfinite(guess[i]) and abs(guess[i] - x0) < 0.1 * x0:
             x0 = float(guess[i])
+        if eta == 0.0 and not mp_dps:
+            got = _f11_origin_root(r, float(wt[i]), x0, rtol, int(maxiter))
+            if got is not None:
+                x[i], slope[i], res[i] = got
+                continue
         noise = float(_f11_noise(r, np.array([x0]), wt[i:i + 1], eta)[0])
         dps = max(mp_dps, RESCUE_DPS + int(max(0.0, math.log10(noise / 1e-16))) + 5)
         if eta > 0.0:
