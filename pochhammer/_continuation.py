@@ -660,7 +660,7 @@ def _query_count(nodes_w, left, right, i):
 
 
 @numba.njit(cache=True)
-def _isolated(b, i, nodes_x, nodes_w, node_start, p_below, p_above, newton_tol):
+def _isolated(b, i, nodes_x, nodes_w, node_start, p_below, p_above, newton_tol, x_exact0):
     """Whether no branch but b takes a value of w in the band of its node interval i
     (nodes i, i+1) for any x of the interval (with X_SLACK).
 
@@ -668,8 +668,10 @@ def _isolated(b, i, nodes_x, nodes_w, node_start, p_below, p_above, newton_tol):
     branch is the lowest there is), so it is enough that the branch below stays under
     the band and the branch above over it; each is monotone between its nodes, so its
     nodes bound it. Branch b + 1 must be traced over the whole interval (the highest
-    traced branch never is isolated). Returns (isolated, p_below, p_above), the
-    neighbours' search positions for the next interval.
+    traced branch never is isolated). Branch 0's nodes below ``x_exact0`` interpolate
+    its mpmath nodes (F(1,1) near the origin) rather than being roots: no bound there.
+    Returns (isolated, p_below, p_above), the neighbours' search positions for the next
+    interval.
     """
     nb = node_start.shape[0] - 1
     x0, x1 = nodes_x[i], nodes_x[i + 1]
@@ -684,6 +686,8 @@ def _isolated(b, i, nodes_x, nodes_w, node_start, p_below, p_above, newton_tol):
                                                  p_above, xa, xb)
     if not covered or a_min <= w_hi + margin:
         return False, p_below, p_above
+    if b == 1 and xa < x_exact0:
+        return False, p_below, p_above
     if b > 0:
         _, b_max, p_below, covered = _neighbour_span(nodes_x, nodes_w, node_start[b - 1], node_start[b],
                                                      p_below, xa, xb)
@@ -693,8 +697,9 @@ def _isolated(b, i, nodes_x, nodes_w, node_start, p_below, p_above, newton_tol):
 
 
 def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab, rtol,
-                  newton_tol, maxit):
-    """All roots at the sorted frequencies ``wq_sorted`` on every branch.
+                  newton_tol, maxit, x_exact0):
+    """All roots at the sorted frequencies ``wq_sorted`` on every branch (``x_exact0``:
+    where branch 0's nodes become roots, :func:`_isolated`; 0 for all of them).
 
     Branch b owns nodes ``node_start[b]:node_start[b+1]``. Returns arrays per root:
     (query index, branch, x, dw/dx, converged, backward error).
@@ -724,7 +729,7 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
             lo = left[i] if nodes_w[i + 1] > nodes_w[i] else right[i + 1]
             hi = lo + count
             isolated, p_below, p_above = _isolated(b, i, nodes_x, nodes_w, node_start, p_below,
-                                                   p_above, newton_tol)
+                                                   p_above, newton_tol, x_exact0)
             for q in range(lo, hi):
                 x, s, c, e = _solve_on_interval(wq_sorted[q], nodes_x[i], nodes_x[i + 1],
                                                 nodes_w[i], nodes_w[i + 1], nodes_s[i],

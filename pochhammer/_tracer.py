@@ -920,9 +920,11 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     w_max = float(ws[-1]) if ws[-1] > 0 else 1.0
     br, tab = _trace(r, w_max, rtol=rtol, order=order, eta=eta)
     form = _form(r, order, eta)
+    # F(1,1)'s nodes below the end of its mpmath start interpolate those (not roots)
+    x_exact0 = float(_f11_start(r, eta)[0][-1]) if order == 1 else 0.0
     qi, mode, x, slope, conv, res = K.family(form).solve_queries(
         ws, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form, tab, rtol, NEWTON_TOL,
-        int(maxiter))
+        int(maxiter), x_exact0)
     query = srt[qi]
     reason = np.full(x.size, "", dtype=object)
     reason[~conv] = f"Newton did not meet rtol={rtol:g} in maxiter={maxiter} iterations"

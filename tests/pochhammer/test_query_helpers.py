@@ -83,7 +83,7 @@ def test_isolation_agrees_with_a_brute_force_scan():
         for b in range(nb):
             p_below, p_above = starts[max(b - 1, 0)], starts[min(b + 1, nb - 1)]
             for i in range(starts[b], starts[b + 1] - 1):
-                got, p_below, p_above = C._isolated(b, i, nx, nw, starts, p_below, p_above, 1e-14)
+                got, p_below, p_above = C._isolated(b, i, nx, nw, starts, p_below, p_above, 1e-14, 0.0)
                 assert got == _brute_isolated(b, i, nx, nw, starts), (trial, b, i)
 
 
@@ -91,10 +91,21 @@ def test_the_highest_traced_branch_is_never_isolated():
     nx = np.array([0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0])
     nw = np.array([1.0, 1.1, 1.2, 1.3, 5.0, 5.1, 5.2, 5.3])
     starts = np.array([0, 4, 8], dtype=np.int64)
-    assert C._isolated(0, 1, nx, nw, starts, 0, 4, 1e-14)[0]  # far below branch 1: clear
-    assert not C._isolated(1, 5, nx, nw, starts, 0, 4, 1e-14)[0]  # nothing traced above it
+    assert C._isolated(0, 1, nx, nw, starts, 0, 4, 1e-14, 0.0)[0]  # far below branch 1: clear
+    assert not C._isolated(1, 5, nx, nw, starts, 0, 4, 1e-14, 0.0)[0]  # nothing traced above it
     nw[6] = 1.15  # branch 1 dips into the band of branch 0's interval 1
-    assert not C._isolated(0, 1, nx, nw, starts, 0, 4, 1e-14)[0]
+    assert not C._isolated(0, 1, nx, nw, starts, 0, 4, 1e-14, 0.0)[0]
+
+
+def test_branch_0_bounds_nothing_where_its_nodes_interpolate_mpmath_ones():
+    # F(1,1) below the end of its mpmath start: its nodes there are not roots
+    nx = np.tile(np.arange(5.0), 3)
+    nw = np.concatenate([1.0 + 0.1 * np.arange(5), 5.0 + 0.1 * np.arange(5), 9.0 + 0.1 * np.arange(5)])
+    starts = np.array([0, 5, 10, 15], dtype=np.int64)
+    assert C._isolated(1, 6, nx, nw, starts, 0, 10, 1e-14, 0.0)[0]  # branch 1, x from 1 to 2
+    assert not C._isolated(1, 6, nx, nw, starts, 0, 10, 1e-14, 1.5)[0]
+    assert C._isolated(1, 7, nx, nw, starts, 0, 10, 1e-14, 1.5)[0]  # x from 2: beyond x_exact0
+    assert C._isolated(2, 11, nx, nw, starts, 5, 10, 1e-14, 1.5)[0] is False  # the top one
 
 
 def test_roots_are_ordered_as_lexsort_orders_them():
