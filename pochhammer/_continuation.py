@@ -97,6 +97,19 @@ def _hermite(x, x0, x1, w0, w1, s0, s1):
 
 
 @numba.njit(cache=True)
+def _step_factor(ok, err):
+    """The continuation's step control: the factor for the next step after a step whose
+    Newton converged (``ok``) with predictor error ``err`` (in units of pred_tol; the error
+    grows as h^3). A rejected step (not ok, or err > 1) is cut: by half if not ok, else
+    towards err = 0.9^-3; an accepted one grows by up to 2."""
+    if not ok:
+        return 0.5
+    if err > 1.0:
+        return max(0.2, 0.9 * err ** (-1.0 / 3.0))
+    return 2.0 if err < 1e-3 else min(2.0, 0.9 * err ** (-1.0 / 3.0))
+
+
+@numba.njit(cache=True)
 def _grown(xs, W, S, rows):
     """The sample storage with twice the rows, the first ``rows`` copied."""
     cap = 2 * xs.shape[0]
@@ -197,7 +210,7 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
                     ok = False
                     break
         if not ok or err > 1.0:
-            h *= 0.5 if not ok else max(0.2, 0.9 * err ** (-1.0 / 3.0))
+            h *= _step_factor(ok, err)
             if h < h_min:
                 status = STATUS_STEP_UNDERFLOW
                 break
@@ -223,8 +236,7 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
         if nact == 1 and W[j, 0] > w_drop and S[j, 0] > 0.0:
             end[0] = j + 1
             nact = 0
-        grow = 2.0 if err < 1e-3 else min(2.0, 0.9 * err ** (-1.0 / 3.0))
-        h = min(h_max, h * grow)
+        h = min(h_max, h * _step_factor(True, err))
     for b in range(nact):
         end[b] = j + 1
     return status, j + 1, xs, W, S, end
@@ -273,7 +285,7 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
                h_init, h_max, h_min, pred_tol, gap_frac, margin, newton_tol, maxit, cap, cap_max, x_cap, tab):
     """Trace each branch on its own steps, lowest first (:func:`trace`'s step control for
     one branch, and its gap test against the branch below, already traced: :func:`_gap_ok`;
-    :func:`verify_each` applies both sides' tests afterwards).
+    :func:`verify_each` applies it against the branch above afterwards).
 
     Lock-step tracing steps every branch at the smallest step any of them needs; here a
     smooth branch takes long steps while its neighbour resolves a near-crossing.
@@ -347,7 +359,7 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
                 ok = q >= 0
                 p_below = q if ok else p_below
             if not ok or err > 1.0:
-                h *= 0.5 if not ok else max(0.2, 0.9 * err ** (-1.0 / 3.0))
+                h *= _step_factor(ok, err)
                 if h < h_min:
                     start[b + 1] = n
                     return STATUS_STEP_UNDERFLOW, xs, W, S, dev, start
@@ -363,31 +375,28 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
                 x_out = min(x_out, x)
                 if x >= x_out_below:
                     break
-            grow = 2.0 if err < 1e-3 else min(2.0, 0.9 * err ** (-1.0 / 3.0))
-            h = min(h_max, h * grow)
+            h = min(h_max, h * _step_factor(True, err))
         x_out_below = x_out
         start[b + 1] = n
     return STATUS_OK, xs, W, S, dev, start
 
 
 def verify_each(xs, W, S, dev, start, r, form, tab, gap_frac, margin, newton_tol, maxit):
-    """:func:`trace`'s acceptance test, applied afterwards to branches traced apart
-    (:func:`trace_each`): at every sample of every branch where a neighbouring branch is
-    traced, the branches are strictly ordered and the step's corrector moved at most
-    ``gap_frac`` of the distance to the neighbour (:func:`_gap_ok`, with ``margin``).
-    Returns the index of the first sample that fails, or -1 if none does.
+    """:func:`trace`'s acceptance test against the branch above, applied afterwards to
+    branches traced apart (:func:`trace_each`, which applied it against the branch below
+    as it went): at every sample of every branch where the next branch is traced, the two
+    are strictly ordered and the step's corrector moved at most ``gap_frac`` of the
+    distance to it (:func:`_gap_ok`, with ``margin``). Returns the index of the first
+    sample that fails, or -1 if none does.
     """
     nb = start.shape[0] - 1
-    for b in range(nb):
-        for c in (b - 1, b + 1):
-            if c < 0 or c >= nb:
-                continue
-            p = start[c]
-            for j in range(start[b] + 1, start[b + 1]):
-                p = _gap_ok(xs, W, S, start[c], start[c + 1], p, xs[j], W[j], dev[j], c > b, gap_frac,
-                            margin, r, form, tab, newton_tol, maxit)
-                if p < 0:
-                    return j
+    for b in range(nb - 1):
+        p = start[b + 1]
+        for j in range(start[b] + 1, start[b + 1]):
+            p = _gap_ok(xs, W, S, start[b + 1], start[b + 2], p, xs[j], W[j], dev[j], True, gap_frac,
+                        margin, r, form, tab, newton_tol, maxit)
+            if p < 0:
+                return j
     return -1
 
 
@@ -535,19 +544,17 @@ def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_to
             conv = True
             break
     span = x1 - x0
-    if conv and isolated and x0 - X_SLACK * span <= x <= x1 + X_SLACK * span:
-        if abs(step) > 1e-14 * abs(x):  # slope and residual at the final x
-            xl = x
-            D, Dx, Dw = det3(x, wt, r, form, tab)
-        if Dw != 0.0:
-            return x, -Dx / Dw, True, _backward_error(xl, wt, D, Dx, Dw)
     if conv and x0 - X_SLACK * span <= x <= x1 + X_SLACK * span:
-        # Same branch? One Newton step in w from the branch's own (Hermite) value must land
-        # on wt: from a guess that close it lands on the branch's root. If it does not,
-        # the full iteration decides (a poor guess only costs time).
-        wg, _ = _hermite(x, x0, x1, w0, w1, s0, s1)
-        Dg, _, Dwg = det3(x, wg, r, form, tab)
-        same = Dwg != 0.0 and math.isfinite(Dg) and abs(wg - Dg / Dwg - wt) <= 1e3 * newton_tol * max(1.0, wt)
+        # Same branch? (Known where no other branch reaches the interval's band.) One Newton
+        # step in w from the branch's own (Hermite) value must land on wt: from a guess that
+        # close it lands on the branch's root. If it does not, the full iteration decides
+        # (a poor guess only costs time).
+        same = isolated
+        if not same:
+            wg, _ = _hermite(x, x0, x1, w0, w1, s0, s1)
+            Dg, _, Dwg = det3(x, wg, r, form, tab)
+            same = (Dwg != 0.0 and math.isfinite(Dg)
+                    and abs(wg - Dg / Dwg - wt) <= 1e3 * newton_tol * max(1.0, wt))
         if not same:
             wb, c2, sb, _ = _branch_w(x, x0, x1, w0, w1, s0, s1, r, form, tab, newton_tol, maxit)
             same = c2 and abs(wb - wt) <= 1e3 * newton_tol * max(1.0, wt)
@@ -598,33 +605,38 @@ def _backward_error(x, w, D, Dx, Dw):
 
 
 @numba.njit(cache=True)
+def _before(wq_sorted, j, v, right):
+    """Whether query j lies before v's place (np.searchsorted's side "right" if ``right``)."""
+    return wq_sorted[j] <= v if right else wq_sorted[j] < v
+
+
+@numba.njit(cache=True)
 def _gallop(wq_sorted, v, p, right):
     """np.searchsorted(wq_sorted, v, side) ("right" if ``right``), searched outward from
     index p: galloping, then bisection in the last gap (a branch's node values change
     little from node to node, so the answer is near the previous node's)."""
     n = wq_sorted.shape[0]
     p = min(max(p, 0), n)
-    # before(j): wq[j] lies before v's position
-    if p < n and (wq_sorted[p] <= v if right else wq_sorted[p] < v):
-        lo, step = p, 1  # wq[lo] before v: the answer is in (lo, n]
+    if p < n and _before(wq_sorted, p, v, right):
+        lo, step = p, 1  # the answer is in (lo, n]
         hi = lo + 1
-        while hi < n and (wq_sorted[hi] <= v if right else wq_sorted[hi] < v):
+        while hi < n and _before(wq_sorted, hi, v, right):
             lo = hi
             step *= 2
             hi = lo + step
         hi = min(hi, n)
     else:
-        hi, step = p, 1  # wq[hi] not before v (or hi = n): the answer is in [0, hi]
+        hi, step = p, 1  # the answer is in [0, hi]
         lo = hi - 1
-        while lo >= 0 and not (wq_sorted[lo] <= v if right else wq_sorted[lo] < v):
+        while lo >= 0 and not _before(wq_sorted, lo, v, right):
             hi = lo
             step *= 2
             lo = hi - step
         lo = max(lo, -1)
-    # invariant: wq[lo] before v (or lo = -1), wq[hi] not before v (or hi = n)
+    # invariant: query lo before v (or lo = -1), query hi not (or hi = n)
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if wq_sorted[mid] <= v if right else wq_sorted[mid] < v:
+        if _before(wq_sorted, mid, v, right):
             lo = mid
         else:
             hi = mid
@@ -632,31 +644,31 @@ def _gallop(wq_sorted, v, p, right):
 
 
 @numba.njit(cache=True)
-def _node_positions(wq_sorted, nodes_w, node_start):
-    """For every node, np.searchsorted(wq_sorted, its w) on the left and on the right."""
-    left = np.empty(nodes_w.shape[0], dtype=np.int64)
-    right = np.empty(nodes_w.shape[0], dtype=np.int64)
-    for b in range(node_start.shape[0] - 1):
-        p = np.searchsorted(wq_sorted, nodes_w[node_start[b]]) if node_start[b + 1] > node_start[b] else 0
-        for i in range(node_start[b], node_start[b + 1]):
-            p = _gallop(wq_sorted, nodes_w[i], p, False)
-            left[i] = p
-            right[i] = _gallop(wq_sorted, nodes_w[i], p, True)
-    return left, right
-
-
-@numba.njit(cache=True)
-def _query_count(nodes_w, left, right, i):
-    """How many of the sorted queries have their root in the node interval (i, i + 1),
-    from the nodes' positions among them (:func:`_node_positions`); the first is at
-    ``left[i]`` if w rises across it, else at ``right[i + 1]``.
+def _query_ranges(wq_sorted, nodes_w, node_start):
+    """For every node interval (i, i + 1) of a branch, the indices [first[i], stop[i]) of
+    the sorted queries whose root lies in it (other entries 0), each node placed among
+    the queries by galloping from the previous node's place.
 
     Half-open in x: a query equal to the interval's first node value belongs to it, one
     equal to its last node value to the next interval (so no root is counted twice).
     """
-    if nodes_w[i + 1] > nodes_w[i]:
-        return left[i + 1] - left[i]
-    return right[i] - right[i + 1]
+    n = nodes_w.shape[0]
+    left = np.empty(n, dtype=np.int64)  # np.searchsorted(wq_sorted, node w), both sides
+    right = np.empty(n, dtype=np.int64)
+    first = np.zeros(n, dtype=np.int64)
+    stop = np.zeros(n, dtype=np.int64)
+    for b in range(node_start.shape[0] - 1):
+        p = 0
+        for i in range(node_start[b], node_start[b + 1]):
+            p = _gallop(wq_sorted, nodes_w[i], p, False)
+            left[i] = p
+            right[i] = _gallop(wq_sorted, nodes_w[i], p, True)
+        for i in range(node_start[b], node_start[b + 1] - 1):
+            if nodes_w[i + 1] > nodes_w[i]:
+                first[i], stop[i] = left[i], left[i + 1]
+            else:
+                first[i], stop[i] = right[i + 1], right[i]
+    return first, stop
 
 
 @numba.njit(cache=True)
@@ -705,11 +717,8 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
     (query index, branch, x, dw/dx, converged, backward error).
     """
     nb = node_start.shape[0] - 1
-    left, right = _node_positions(wq_sorted, nodes_w, node_start)
-    total = 0
-    for b in range(nb):
-        for i in range(node_start[b], node_start[b + 1] - 1):
-            total += _query_count(nodes_w, left, right, i)
+    first, stop = _query_ranges(wq_sorted, nodes_w, node_start)
+    total = int(np.sum(stop - first))
     qi = np.empty(total, dtype=np.int64)
     br = np.empty(total, dtype=np.int64)
     xr = np.empty(total)
@@ -721,13 +730,9 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
         p_below = node_start[max(b - 1, 0)]
         p_above = node_start[min(b + 1, nb - 1)]
         for i in range(node_start[b], node_start[b + 1] - 1):
-            count = _query_count(nodes_w, left, right, i)
-            if count == 0:
+            lo, hi = first[i], stop[i]
+            if hi == lo:
                 continue
-            # (a scalar count, not a (lo, hi) pair: a tuple-returning call here cost 25 ns
-            # per interval, a third of W4's root queries)
-            lo = left[i] if nodes_w[i + 1] > nodes_w[i] else right[i + 1]
-            hi = lo + count
             isolated, p_below, p_above = _isolated(b, i, nodes_x, nodes_w, node_start, p_below,
                                                    p_above, newton_tol, x_exact0)
             for q in range(lo, hi):

@@ -84,8 +84,8 @@ MEMORY_LIMIT = 2 * 2**30
 TRACE_FIRST_STORAGE = 256
 TRACE_STORAGE_PER_W = 16
 #: Trace each branch on its own steps, lowest first, with the lock-step gap test
-#: against the branch below (pochhammer._continuation.trace_each), then the test on
-#: both sides of every sample (verify_each); False: lock-step only (every branch at the
+#: against the branch below (pochhammer._continuation.trace_each), then against the
+#: branch above at every sample (verify_each); False: lock-step only (every branch at the
 #: smallest step any needs). A branch set that fails is traced again in lock-step, so
 #: this changes the cost, never the guarantee.
 TRACE_EACH = True

@@ -131,16 +131,21 @@ def test_the_trace_grows_its_storage_without_changing_a_sample(order, eta):
     assert big.nodes_x.size > 100 and math.isfinite(big.nodes_w.sum())
 
 
-def test_node_positions_are_searchsorted_positions():
+def test_query_ranges_are_the_searchsorted_ranges():
     rng = np.random.default_rng(5)
     wq = np.sort(np.concatenate([rng.uniform(0.0, 10.0, 300), [2.5, 2.5, 2.5, 7.0]]))
     # branches that rise, fall and jump, with node values on, between and beyond the queries
     nw = np.concatenate([np.cumsum(rng.normal(0.0, 0.3, 200)) + 5.0, rng.uniform(-1.0, 11.0, 50),
                          [2.5, 2.5, 7.0, -3.0, 13.0, 2.5]])
     starts = np.array([0, 200, 250, nw.size], dtype=np.int64)
-    left, right = C._node_positions(wq, nw, starts)
-    assert np.array_equal(left, np.searchsorted(wq, nw, "left"))
-    assert np.array_equal(right, np.searchsorted(wq, nw, "right"))
+    first, stop = C._query_ranges(wq, nw, starts)
+    left, right = np.searchsorted(wq, nw, "left"), np.searchsorted(wq, nw, "right")
+    for b in range(starts.size - 1):
+        for i in range(starts[b], starts[b + 1] - 1):
+            # rising: [w_i, w_i+1) holds the queries; falling: (w_i+1, w_i]
+            want = (left[i], left[i + 1]) if nw[i + 1] > nw[i] else (right[i + 1], right[i])
+            assert (first[i], stop[i]) == want, (b, i)
+        assert first[starts[b + 1] - 1] == stop[starts[b + 1] - 1] == 0  # a branch's last node
 
 
 def _each(r, w_max, order=0, eta=0.0):
