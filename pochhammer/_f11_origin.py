@@ -29,6 +29,8 @@ import math
 import numba
 import numpy as np
 
+from ._flexural import cofactors3
+
 __all__ = ["Z_MAX", "f11_det", "f11_noise"]
 
 #: Largest |A|, |B| for which the Taylor series of g_m are used here (their terms fall as
@@ -106,16 +108,7 @@ def _core(x, w, r, g1A, g2A, g3A, g1B, g2B, g3B, g4B, d1, d2, d1X, d2X, d1u, d2u
     e33xe = g1B
     e33X = x * g1B_X
     e33u = x * g1B_u
-    # cofactors of [[v1, e12, e13], [v2, e22, e23], [v3, e32, e33]]
-    c11 = e22 * e33 - e23 * e32
-    c12 = -(v2 * e33 - e23 * v3)
-    c13 = v2 * e32 - e22 * v3
-    c21 = -(e12 * e33 - e13 * e32)
-    c22 = v1 * e33 - e13 * v3
-    c23 = -(v1 * e32 - e12 * v3)
-    c31 = e12 * e23 - e13 * e22
-    c32 = -(v1 * e23 - e13 * v2)
-    c33 = v1 * e22 - e12 * v2
+    c11, c12, c13, c21, c22, c23, c31, c32, c33 = cofactors3(v1, e12, e13, v2, e22, e23, v3, e32, e33)
     D = v1 * c11 + e12 * c12 + e13 * c13
     # Jacobi's formula, d/dx = (explicit x) + 2 x d/dX, d/dw = 2 w d/du
     Dxe = c31 * v3xe + c12 * e12xe + c22 * e22xe + c33 * e33xe

@@ -40,10 +40,20 @@ import functools
 import math
 
 import numpy as np
+from numba.extending import register_jitable
 from scipy import special
 
-__all__ = ["combine_flexural", "g_set_numpy", "plane_strain_factor",
+__all__ = ["combine_flexural", "cofactors3", "g_set_numpy", "plane_strain_factor",
            "cutoffs_flexural"]
+
+
+@register_jitable
+def cofactors3(e11, e12, e13, e21, e22, e23, e31, e32, e33):
+    """The nine cofactors (c11, c12, ..., c33) of the 3x3 [[e11, e12, e13], [e21, ...], ...].
+    Plain arithmetic, so it serves Numba (registered), NumPy and mpmath alike."""
+    return (e22 * e33 - e23 * e32, -(e21 * e33 - e23 * e31), e21 * e32 - e22 * e31,
+            -(e12 * e33 - e13 * e32), e11 * e33 - e13 * e31, -(e11 * e32 - e12 * e31),
+            e12 * e23 - e13 * e22, -(e11 * e23 - e13 * e21), e11 * e22 - e12 * e21)
 
 
 def combine_flexural(x, w, r, m, ga0, ga1, ga2, gb0, gb1, gb2):
@@ -87,16 +97,7 @@ def combine_flexural(x, w, r, m, ga0, ga1, ga2, gb0, gb1, gb2):
     e33 = m * x * gb0
     e33x = m * gb0
     e33b = m * x * dgb0
-    # cofactors
-    c11 = e22 * e33 - e23 * e32
-    c12 = -(e21 * e33 - e23 * e31)
-    c13 = e21 * e32 - e22 * e31
-    c21 = -(e12 * e33 - e13 * e32)
-    c22 = e11 * e33 - e13 * e31
-    c23 = -(e11 * e32 - e12 * e31)
-    c31 = e12 * e23 - e13 * e22
-    c32 = -(e11 * e23 - e13 * e21)
-    c33 = e11 * e22 - e12 * e21
+    c11, c12, c13, c21, c22, c23, c31, c32, c33 = cofactors3(e11, e12, e13, e21, e22, e23, e31, e32, e33)
     D = e11 * c11 + e12 * c12 + e13 * c13
     # Jacobi's formula: dD = sum cof_ij de_ij, each de = ex dx + ea dA + eb dB
     Dx_ab = c11 * e11x + c31 * e31x + c12 * e12x + c22 * e22x + c32 * e32x + c33 * e33x
