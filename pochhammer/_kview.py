@@ -19,7 +19,7 @@ from . import _kernels as K
 from ._rod import poisson_ratio_of
 from ._torsional import torsional_zeros
 from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NOISY_SHIFT_FACTOR, NU_ZERO_TOL, RTOL,
-                      TracerError, _f11_start, _f11_start_value, _form, _mp_w, _thin_rescue, _trace,
+                      TracerError, _f11_origin_root_w, _f11_start, _f11_start_value, _form, _mp_w, _thin_rescue, _trace,
                       mp_determinant, noisy_dps, pipe_noise)
 
 __all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
@@ -57,8 +57,9 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
         W, S, C = K.family(form).values_at_x(x, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start,
                                              r, form, tab, NEWTON_TOL, MAX_ITER)
         apart = np.zeros(W.shape, dtype=bool)
+        R_apart = np.zeros(W.shape)  # backward errors of the roots solved apart
         if order == 1:
-            apart[:, 0] = _f11_near_origin(r, x, W, S, C, eta)
+            apart[:, 0] = _f11_near_origin(r, x, W, S, C, R_apart, rtol, eta)
         at0 = x == 0.0
         if at0.any():  # the k = 0 values are the exact cutoffs (and the origin)
             start = (br.cutoffs[1:] if nu0 else br.cutoffs)[:W.shape[1]]
@@ -72,7 +73,8 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
             S = np.concatenate([np.full((x.size, 1), math.sqrt(2.0)), S], axis=1)
             C = np.concatenate([np.ones((x.size, 1), dtype=bool), C], axis=1)
             apart = np.concatenate([np.zeros((x.size, 1), dtype=bool), apart], axis=1)
-        R = np.where(apart, 0.0, _residuals(r, form, tab, x, np.where(apart, np.nan, W)))
+            R_apart = np.concatenate([np.zeros((x.size, 1)), R_apart], axis=1)
+        R = np.where(apart, R_apart, _residuals(r, form, tab, x, np.where(apart, np.nan, W)))
         C = C & ~(R > max(BACKWARD_TOL, rtol))
         if eta > 0.0:  # roots the double determinant cannot resolve to rtol
             _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol)
@@ -95,14 +97,22 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
 
 def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
     """A pipe's roots whose double-precision resolution (its bound in x at fixed w, as a
-    relative error in w at fixed x) is worse than rtol: a F(m,n) root of Gazis's 6x6
-    first by Newton in w on the wall's transfer matrix (_thin_rescue), else Newton in w
+    relative error in w at fixed x) is worse than rtol: a F(1,n) root near the origin
+    first on the 6x6 over w^4 (_f11_origin_root_w), a F(m,n) root of Gazis's 6x6 then
+    by Newton in w on the wall's transfer matrix (_thin_rescue), else Newton in w
     in mpmath with the digits the cancellation costs; flagged (C False) if that does not converge within
     NOISY_SHIFT_FACTOR times the bound of the double root."""
     q_, b_ = np.nonzero(np.isfinite(W) & ~apart & (x[:, None] > 0))
     noise = pipe_noise(x[q_], W[q_, b_], r, form, tab) * np.abs(S[q_, b_] * x[q_] / W[q_, b_])
     for q, b, nz in zip(q_[noise > rtol], b_[noise > rtol], noise[noise > rtol]):
         w0 = float(W[q, b])
+        shift = max(1e-12, NOISY_SHIFT_FACTOR * nz)
+        if order == 1:  # near the origin, first on the 6x6 over w^4
+            got = _f11_origin_root_w(r, float(x[q]), w0, rtol, MAX_ITER, eta, shift)
+            if got is not None:
+                W[q, b], S[q, b], R[q, b] = got
+                C[q, b] = apart[q, b] = True
+                continue
         if K.gazis_pipe_f(form):  # first on the transfer matrix
             got = _thin_rescue(r, eta, order, float(x[q]), w0, float(nz), rtol, in_w=True)
             if got is not None:
@@ -110,20 +120,28 @@ def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
                 C[q, b] = apart[q, b] = True
                 continue
         wm, sm, ok = _mp_w(float(x[q]), w0, r, noisy_dps(nz), order, eta=eta)
-        if ok and abs(wm - w0) <= max(1e-12, NOISY_SHIFT_FACTOR * nz) * w0:
+        if ok and abs(wm - w0) <= shift * w0:
             W[q, b], S[q, b], R[q, b], C[q, b] = wm, sm, 0.0, True
             apart[q, b] = True
         else:
             C[q, b] = False
 
 
-def _f11_near_origin(r, x, W, S, C, eta=0.0):
-    """F(1,1) below the x where the double determinant is trusted: Newton in w in mpmath
-    (to 1e-25, where the double residual would be noise). Returns the mask of x so solved."""
+def _f11_near_origin(r, x, W, S, C, R, rtol, eta=0.0):
+    """F(1,1) below the x where the double determinant is trusted: by Newton in w on the
+    determinant with its factor in w divided out (_f11_origin_root_w) where that resolves
+    it to rtol, else in mpmath (to 1e-25, where the double residual would be noise).
+    Returns the mask of x so solved."""
     low = (x > 0.0) & (x < _f11_start(r, eta)[0][-1])
     for q in np.flatnonzero(low):
         guess, _ = _f11_start_value(r, float(x[q]), eta)
+        got = _f11_origin_root_w(r, float(x[q]), max(guess, 1e-300), rtol, MAX_ITER, eta)
+        if got is not None:
+            W[q, 0], S[q, 0], R[q, 0] = got
+            C[q, 0] = True
+            continue
         W[q, 0], S[q, 0], C[q, 0] = _mp_w(float(x[q]), max(guess, 1e-300), r, 60, 1, eta=eta)
+        R[q, 0] = 0.0
     return low
 
 

@@ -17,6 +17,7 @@ from scipy.optimize import brentq
 
 from . import _kernels as K
 from ._f11_origin import Z_MAX, f11_det, f11_noise
+from ._pipe_f11_origin import Z_MAX_PIPE, pipe_f11_det, pipe_f11_noise
 from ._bessel_table import bessel_table
 from ._determinant import combine
 from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
@@ -206,8 +207,8 @@ F11_NOISE_TARGET = 1e-13
 #: The same for a pipe, where it is the resolution bound of its 6x6 (pipe_f_w_noise, 50x
 #: pessimistic on the median), which a thin wall hardly gets below (1e-9 at eta 0.95):
 #: from there the double root serves the continuation (its Newton accepts a stall at
-#: NOISE_STEP = 1e-8), and every final root whose bound exceeds rtol is polished in
-#: mpmath (_polish_noisy_pipe_roots).
+#: NOISE_STEP = 1e-8), and every final root whose bound exceeds rtol is solved again
+#: (_polish_noisy_pipe_roots: near the origin on the 6x6 over w^4, else mpmath).
 F11_NOISE_TARGET_PIPE = 1e-8
 #: mpmath nodes of F(1,1): this many, geometric from k a = 1e-4 to F11_X_MAX.
 F11_NODES = 48
@@ -215,7 +216,7 @@ F11_X_MAX = 8.0
 #: A pipe's F(1,1) costs about ten times as much per mpmath evaluation (a 6x6 and series
 #: in place of a 3x3 and Bessel functions): about half the density of nodes, from k b =
 #: 1e-3 to F11_X_MAX_PIPE (the Hermite interpolant between them is only the continuation's
-#: guess; every root below x_d is solved in mpmath). The nodes stop at the fourth resolved
+#: guess; every root below x_d is solved apart, by _f11_low). The nodes stop at the fourth resolved
 #: one in a row; the range reaches further than the rod's because an auxetic pipe's 6x6
 #: resolves F(1,1) only from k b = 2.5 (nu = -0.9, eta = 0.8: 5e-9 at 2.8, 1e-11 at 6.8).
 F11_NODES_PIPE = 26
@@ -719,9 +720,18 @@ def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason,
     surfaces nearly cancel. Roots it cannot resolve to rtol are solved again, in place:
     a F(m,n) root of Gazis's 6x6 first on the wall's transfer matrix (_thin_rescue), then,
     and every other, in mpmath; one that does not converge there is flagged with the
-    reason."""
+    reason. A F(1,n) root near the origin (|A|, |B| <= Z_MAX_PIPE) is tried first on the
+    6x6 over w^4 (_f11_origin_root), which has no cancellation there."""
     noise = pipe_noise(x, wq, r, form, tab)
     for i in np.flatnonzero((noise > rtol) & (x > 0.0) & ~apart):
+        shift = max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise[i])
+        if order == 1:
+            got = _f11_origin_root(r, float(wq[i]), float(x[i]), rtol, maxiter, eta, shift)
+            if got is not None:
+                apart[i] = True
+                x[i], slope[i], res[i] = got
+                conv[i], reason[i] = True, ""
+                continue
         if K.gazis_pipe_f(form):
             got = _thin_rescue(r, eta, order, float(x[i]), float(wq[i]), float(noise[i]), rtol)
             if got is not None:
@@ -730,7 +740,6 @@ def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason,
                 conv[i], reason[i] = True, ""
                 continue
         dps = noisy_dps(noise[i])
-        shift = max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise[i])
         xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=1e-3 * rtol, order=order,
                                     max_shift=shift, eta=eta)
         apart[i] = True
@@ -797,33 +806,67 @@ def hutchinson_a2(nu: float) -> float:
     return (1.0 + 2.0 * (1.0 + nu) / kappa) / 8.0
 
 
-def _f11_origin_root(r: float, wt: float, x0: float, rtol: float, maxiter: int):
-    """F(1,1) of the solid rod at w = wt from its 3x3 over w^2 (:mod:`pochhammer._f11_origin`,
-    free of the cancellation near the origin), by Newton's method in x from x0: (x, dw/dx,
+def _f11_origin_root(r: float, wt: float, x0: float, rtol: float, maxiter: int, eta: float = 0.0,
+                     max_shift: float = 0.2):
+    """F(1,1) at w = wt near the origin from the determinant with its factor in w divided
+    out: the solid rod's 3x3 over w^2 (:mod:`pochhammer._f11_origin`) or, for a pipe of
+    radius ratio ``eta``, Gazis's 6x6 over w^4 (:mod:`pochhammer._pipe_f11_origin`), both
+    free of the cancellation near the origin; by Newton's method in x from x0: (x, dw/dx,
     backward error), or None where that does not resolve the root to rtol (its rounding
-    bound f11_noise above rtol), does not converge, or lands more than 20 % from x0."""
-    x = x0
+    bound, f11_noise or pipe_f11_noise, above rtol), does not converge, or lands more
+    than ``max_shift`` (relative) from x0."""
+    got = _origin_newton(r, x0, wt, rtol, maxiter, eta, max_shift, False)
+    return None if got is None else (got[0], got[2], got[3])
+
+
+def _f11_origin_root_w(r: float, x: float, w0: float, rtol: float, maxiter: int, eta: float = 0.0,
+                       max_shift: float = 0.2):
+    """The same by Newton's method in w at fixed x from w0 (frequencies_at's view): (w,
+    dw/dx, backward error) or None, the resolution bound taken relative to w."""
+    got = _origin_newton(r, x, w0, rtol, maxiter, eta, max_shift, True)
+    return None if got is None else (got[1], got[2], got[3])
+
+
+def _origin_newton(r, x, w, rtol, maxiter, eta, max_shift, in_w):
+    if eta > 0.0:
+        det = lambda xx, ww: pipe_f11_det(xx, ww, r, eta)  # noqa: E731
+        z_max = Z_MAX_PIPE
+    else:
+        det = lambda xx, ww: f11_det(xx, ww, r)  # noqa: E731
+        z_max = Z_MAX
+    v0 = w if in_w else x
     conv = False
     for _ in range(maxiter):
-        D, Dx, _ = f11_det(x, wt, r)
-        if Dx == 0.0 or not math.isfinite(D):
+        D, Dx, Dw = det(x, w)
+        d = Dw if in_w else Dx
+        if d == 0.0 or not math.isfinite(D):
             return None
-        step = D / Dx
-        x -= step
-        if abs(step) <= rtol * abs(x):
+        step = D / d
+        if in_w:
+            w -= step
+        else:
+            x -= step
+        if abs(step) <= rtol * abs(w if in_w else x):
             conv = True
             break
-    if not (conv and x > 0.0 and abs(x - x0) <= 0.2 * x0):
+    v = w if in_w else x
+    if not (conv and v > 0.0 and abs(v - v0) <= max_shift * v0):
         return None
-    X, u = x * x, wt * wt
-    if not (max(abs(r * u - X), abs(u - X)) <= Z_MAX and f11_noise(x, wt, r) <= rtol):
+    X, u = x * x, w * w
+    if not max(abs(r * u - X), abs(u - X)) <= z_max:
         return None
-    D, Dx, Dw = f11_det(x, wt, r)
-    den = abs(x * Dx) + abs(wt * Dw)
+    if eta > 0.0:
+        noise = pipe_f11_noise(x, w, r, eta, in_w)
+    else:  # relative in w; in x half that (w ~ x^2 near the origin) or less
+        noise = f11_noise(x, w, r)
+    if not noise <= rtol:
+        return None
+    D, Dx, Dw = det(x, w)
+    den = abs(x * Dx) + abs(w * Dw)
     res = abs(D) / den if den > 0.0 else math.inf
     if not (Dw != 0.0 and res <= max(BACKWARD_TOL, rtol)):
         return None
-    return x, -Dx / Dw, res
+    return x, w, -Dx / Dw, res
 
 
 def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None = None,
@@ -832,9 +875,10 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
     determinant is trusted (:func:`_f11_start`): towards the origin it loses about
     3-4 log10(1/x) digits more than elsewhere, since its P and SV fields become dependent
     as omega -> 0 and w ~ x^2 is far smaller than x there. Where x <= X_SERIES_FLEXURAL
-    the Euler-Bernoulli series with Hutchinson's second order; elsewhere, for the solid
-    rod in double precision, the 3x3 over w^2 without that cancellation where it resolves
-    the root to rtol (:func:`_f11_origin_root`: down to k a ~ 0.01 at rtol 1e-12); the rest
+    the Euler-Bernoulli series with Hutchinson's second order (solid rod); elsewhere in
+    double precision, the solid rod's 3x3 over w^2 or a pipe's 6x6 over w^4, without that
+    cancellation, where it resolves the root to rtol (:func:`_f11_origin_root`: down to
+    k a ~ 0.03, a pipe of radius ratio 0.5 to k b ~ 0.1, at rtol 1e-12); the rest
     by Newton in mpmath from ``guess`` (the double-precision root, if given and positive:
     near x_d it is good to ~1e-13, so one or two steps do) or from the mpmath nodes of the
     branch, with enough digits for the cancellation. Returns (x, dw/dx, converged,
@@ -845,7 +889,7 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
     px, pw, _ = _f11_start(r, eta)
     n = wt.size
     x = np.sqrt(2.0 * wt / c0)
-    # Hutchinson's coefficient is the solid rod's: a pipe's F(1,1) is solved in mpmath
+    # Hutchinson's coefficient is the solid rod's: a pipe's F(1,1) is solved as below
     series = (x <= X_SERIES_FLEXURAL) & (eta == 0.0)
     for _ in range(2):
         x = np.where(series, np.sqrt(2.0 * wt / (c0 * (1.0 - a2 * np.minimum(x * x, 1e-10)))), x)
@@ -859,8 +903,8 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
         x0 = float(np.interp(math.sqrt(wt[i]), np.sqrt(pw), px))  # x ~ sqrt(w) near 0
         if guess is not None and np.isfinite(guess[i]) and abs(guess[i] - x0) < 0.1 * x0:
             x0 = float(guess[i])
-        if eta == 0.0 and not mp_dps:
-            got = _f11_origin_root(r, float(wt[i]), x0, rtol, int(maxiter))
+        if not mp_dps:
+            got = _f11_origin_root(r, float(wt[i]), x0, rtol, int(maxiter), eta)
             if got is not None:
                 x[i], slope[i], res[i] = got
                 continue
@@ -928,7 +972,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     query = srt[qi]
     reason = np.full(x.size, "", dtype=object)
     reason[~conv] = f"Newton did not meet rtol={rtol:g} in maxiter={maxiter} iterations"
-    apart = np.zeros(x.size, dtype=bool)  # solved in mpmath already: no rescue or polish
+    apart = np.zeros(x.size, dtype=bool)  # solved apart already: no rescue or polish
     if eta > 0.0:
         if order == 1:  # F(1,1) near the origin is solved apart, below
             apart[(mode == 0) & (w[query] < _f11_start(r, eta)[1][-1])] = True

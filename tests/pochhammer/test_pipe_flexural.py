@@ -228,9 +228,11 @@ def test_roots_the_6x6_cannot_resolve_are_solved_on_the_transfer_matrix(monkeypa
     """F(1,1) of a thick wall (eta 0.5) at k b 0.5-1.2: Gazis's 6x6 resolves it only to
     1e-10-1e-12, worse than rtol; the transfer matrix resolves most of these roots in
     double precision (before mpmath, which took 25 ms each), and every root equals the
-    oracle's mpmath root."""
+    oracle's mpmath root. (The 6x6 over w^4 takes these roots first and needs no rescue,
+    test_pipe_f11_origin; it is switched off here, as where it declines.)"""
     import pochhammer._tracer as tracer
 
+    monkeypatch.setattr(tracer, "_f11_origin_root", lambda *a, **k: None)
     rescued, polished = [], []
     real_rescue, real_polish = tracer._thin_rescue, tracer._mp_polish
     monkeypatch.setattr(tracer, "_thin_rescue",
@@ -248,9 +250,10 @@ def test_roots_the_6x6_cannot_resolve_are_solved_on_the_transfer_matrix(monkeypa
 def test_the_other_view_solves_them_on_the_transfer_matrix_too(monkeypatch):
     """The same at fixed k (frequencies_at's view, Newton in w): the F(1,1) roots the
     6x6 leaves unresolved at k b 0.5-1.2 are resolved on the transfer matrix, equal to the
-    oracle's mpmath roots."""
+    oracle's mpmath roots. (As above, the 6x6 over w^4 would take them first: off here.)"""
     import pochhammer._kview as kview
 
+    monkeypatch.setattr(kview, "_f11_origin_root_w", lambda *a, **k: None)
     rescued = []
     real = kview._thin_rescue
     monkeypatch.setattr(kview, "_thin_rescue",
