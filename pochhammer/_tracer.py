@@ -595,6 +595,9 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
     """Newton in x at fixed w at ``dps`` digits, until a step is below ``tol`` relative
     (default 10^(3 - dps)). Returns (x, dw/dx, converged, residual); a root that moved
     by more than ``max_shift`` (relative) from x, or to x <= 0, has not converged.
+    Once converged, dw/dx and the residual are those of the last iterate evaluated
+    (within ``tol`` of x; Newton's step from it makes x's own residual about its square,
+    so the residual returned bounds it), which saves a third of a pipe's polish.
     It works in this thread's private context (:func:`_mp_context`).
     """
     ctx = _mp_context(dps)
@@ -606,12 +609,16 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
         if Dx == 0:
             break
         step = D / Dx
+        x_eval = xm
         xm -= step
         if abs(step) <= tol * abs(xm):
             ok = True
             break
-    D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
-    den = abs(xm * Dx) + abs(wm * Dw)
+    if ok:
+        den = abs(x_eval * Dx) + abs(wm * Dw)
+    else:
+        D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
+        den = abs(xm * Dx) + abs(wm * Dw)
     res = float(abs(D) / den) if den else 0.0
     moved = abs(float(xm) - x) > max_shift * max(abs(x), 1e-300) or not xm > 0
     return float(xm), float(-Dx / Dw), ok and not moved, res
