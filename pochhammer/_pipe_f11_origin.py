@@ -40,7 +40,7 @@ import numba
 import numpy as np
 
 from ._pipe_flexural import (VALUE_ULPS, _div_column, _field_column, _polynomials, _radial_entire,
-                             laplace6)
+                             laplace6_compiled)
 
 __all__ = ["Z_MAX_PIPE", "pipe_f11_det", "pipe_f11_noise"]
 
@@ -168,7 +168,7 @@ def _columns(x, w, r, a, S):
 def _det(x, w, r, a, coefs):
     X = x * x
     S = _series(coefs, r * w * w - X, w * w - X)
-    return laplace6(_columns(x, w, r, a, S))
+    return laplace6_compiled(_columns(x, w, r, a, S))
 
 
 @numba.njit(cache=True)
@@ -176,14 +176,14 @@ def _noise(x, w, r, a, coefs, signs, in_w):
     """Relative resolution of a root of D~ at (x, w), in x (or, ``in_w``, in w): the
     larger of (i) the change of D~ when every series value is rounded by one unit
     (2.2e-16, the sign patterns given) and (ii) VALUE_ULPS units of every entry in
-    laplace6's first-order bound (the rule of the plain 6x6), over |x D~_x| (|w D~_w|)."""
+    laplace6_compiled's first-order bound (the rule of the plain 6x6), over |x D~_x| (|w D~_w|)."""
     X = x * x
     S = _series(coefs, r * w * w - X, w * w - X)
-    D, Dx, Dw = laplace6(_columns(x, w, r, a, S))
-    worst = VALUE_ULPS * 2.220446049250313e-16 * laplace6(_columns(x, w, r, a, S), True)[2]
+    D, Dx, Dw = laplace6_compiled(_columns(x, w, r, a, S))
+    worst = VALUE_ULPS * 2.220446049250313e-16 * laplace6_compiled(_columns(x, w, r, a, S), True)[2]
     for p in range(signs.shape[0]):
         Sp = S * (1.0 + 2.220446049250313e-16 * signs[p])
-        worst = max(worst, abs(laplace6(_columns(x, w, r, a, Sp))[0] - D))
+        worst = max(worst, abs(laplace6_compiled(_columns(x, w, r, a, Sp))[0] - D))
     den = abs(w * Dw) if in_w else abs(x * Dx)
     return worst / den if den > 0.0 else math.inf
 

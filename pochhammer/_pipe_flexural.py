@@ -491,12 +491,77 @@ def laplace6(cols, noise=False):
     return D, Dx, Dw
 
 
+#: laplace6_compiled's index tables: the 15 column pairs (a < b), the 20 triples with the
+#: pair indices of their three 2x2 cofactors (j k, i k, i j), and per triple (as the
+#: rows at r = a) the index of the complementary triple and the expansion's sign.
+_PAIRS = np.array([(a, b) for a in range(6) for b in range(a + 1, 6)], dtype=np.int64)
+_PAIR_OF = {(int(a), int(b)): n for n, (a, b) in enumerate(_PAIRS)}
+_TRIPLES = np.array([(i, j, k, _PAIR_OF[(j, k)], _PAIR_OF[(i, k)], _PAIR_OF[(i, j)])
+                     for i, j, k, *_ in _SPLITS], dtype=np.int64)
+_COMPLEMENT = np.array([[int(n) for n, t in enumerate(_TRIPLES) if tuple(t[:3]) == tuple(sp[3:6])][0]
+                        for sp in _SPLITS], dtype=np.int64)
+_SPLIT_SIGN = np.array([sp[6] for sp in _SPLITS])
+
+
+@numba.njit(cache=True)
+def laplace6_compiled(cols, noise=False):
+    """:func:`laplace6` for the compiled kernels, a third of its arithmetic: each half's
+    2x2 minors of its last two rows (with their x- and w-partials, or for ``noise`` the
+    permanents) are formed once for the 15 column pairs and shared by the 20 triples
+    that expand along the first row. D is bit for bit laplace6's (the same products in
+    the same order); the partials differ by rounding. (laplace6 stays for mpmath.)"""
+    M = np.empty((3, 6, 6))  # [value / x-partial / w-partial, row, column]
+    for c in range(6):
+        for t in range(3):
+            for i in range(6):
+                M[t, i, c] = cols[c][t][i]
+    T = np.empty((2, 3, 20))  # per half: minor, its x-partial, its w-partial (or permanent)
+    m = np.empty((3, 15))
+    for h in range(2):
+        o = 3 * h
+        for p in range(15):
+            a, b = _PAIRS[p, 0], _PAIRS[p, 1]
+            u1a, u1b, u2a, u2b = M[0, o + 1, a], M[0, o + 1, b], M[0, o + 2, a], M[0, o + 2, b]
+            m[0, p] = u1a * u2b - u1b * u2a
+            m[1, p] = (M[1, o + 1, a] * u2b + u1a * M[1, o + 2, b]
+                       - M[1, o + 1, b] * u2a - u1b * M[1, o + 2, a])
+            if noise:
+                m[2, p] = abs(u1a * u2b) + abs(u1b * u2a)
+            else:
+                m[2, p] = (M[2, o + 1, a] * u2b + u1a * M[2, o + 2, b]
+                           - M[2, o + 1, b] * u2a - u1b * M[2, o + 2, a])
+        for n in range(20):
+            i, j, k = _TRIPLES[n, 0], _TRIPLES[n, 1], _TRIPLES[n, 2]
+            pjk, pik, pij = _TRIPLES[n, 3], _TRIPLES[n, 4], _TRIPLES[n, 5]
+            ei, ej, ek = M[0, o, i], M[0, o, j], M[0, o, k]
+            T[h, 0, n] = ei * m[0, pjk] - ej * m[0, pik] + ek * m[0, pij]
+            T[h, 1, n] = (M[1, o, i] * m[0, pjk] + ei * m[1, pjk] - M[1, o, j] * m[0, pik] - ej * m[1, pik]
+                          + M[1, o, k] * m[0, pij] + ek * m[1, pij])
+            if noise:
+                T[h, 2, n] = abs(ei) * m[2, pjk] + abs(ej) * m[2, pik] + abs(ek) * m[2, pij]
+            else:
+                T[h, 2, n] = (M[2, o, i] * m[0, pjk] + ei * m[2, pjk] - M[2, o, j] * m[0, pik]
+                              - ej * m[2, pik] + M[2, o, k] * m[0, pij] + ek * m[2, pij])
+    D = Dx = Dw = 0.0
+    for n in range(20):
+        c = _COMPLEMENT[n]
+        sg = _SPLIT_SIGN[n]
+        ta, tb = T[0, 0, n], T[1, 0, c]
+        D += sg * ta * tb
+        Dx += sg * (T[0, 1, n] * tb + ta * T[1, 1, c])
+        if noise:
+            Dw += T[0, 2, n] * abs(tb) + abs(ta) * T[1, 2, c]
+        else:
+            Dw += sg * (T[0, 2, n] * tb + ta * T[1, 2, c])
+    return D, Dx, Dw
+
+
 @register_jitable
 def combine_pipe_f(x, w, r, m, a, modA, vA, modB, vB, noise=False):
     """(D, D_x, D_w) of the pipe's F(m,n) matrix (with ``noise``: (D, D_x, N), see
     :func:`laplace6`), from the field data of :func:`pipe_f_values`."""
     cols, sign = pipe_f_columns(x, w, r, m, a, modA, vA, modB, vB)
-    D, Dx, Dw = laplace6(cols, noise)
+    D, Dx, Dw = laplace6_compiled(cols, noise)
     if noise:
         return sign * D, sign * Dx, Dw
     return sign * D, sign * Dx, sign * Dw

@@ -288,3 +288,21 @@ def test_pipe_flexural_through_the_public_api(tmp_path):
     assert main(["curves", "--inner-radius", "0.025", "--radius", "0.05", "--family", "flexural",
                  "--order", "2", "--fmax", "60e3", "--points", "16", "--csv", str(out)]) == 0
     assert "F(2,1)" in out.read_text()
+
+
+def test_the_compiled_expansion_is_the_plain_one():
+    """laplace6_compiled (shared 2x2 minors) against laplace6 (each 3x3 minor on its own)
+    on random columns spanning six decades: D bit for bit, D_x and D_w (and the noise
+    bound) to rounding: within 1e-11 of their size plus the bound of D's terms."""
+    from pochhammer._pipe_flexural import laplace6, laplace6_compiled
+
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        cols = tuple(tuple(tuple(float(v) for v in rng.normal(size=6) * 10 ** rng.uniform(-3, 3, size=6))
+                           for _ in range(3)) for _ in range(6))
+        for noise in (False, True):
+            a, b = laplace6(cols, noise), laplace6_compiled(cols, noise)
+            assert a[0] == b[0]
+            scale = laplace6(cols, True)[2]  # the permanent-type bound of D's terms
+            assert abs(a[1] - b[1]) <= 1e-11 * (abs(a[1]) + scale)
+            assert abs(a[2] - b[2]) <= 1e-11 * (abs(a[2]) + scale)
