@@ -210,6 +210,10 @@ F11_NOISE_TARGET = 1e-13
 #: NOISE_STEP = 1e-8), and every final root whose bound exceeds rtol is solved again
 #: (_polish_noisy_pipe_roots: near the origin on the 6x6 over w^4, else mpmath).
 F11_NOISE_TARGET_PIPE = 1e-8
+#: A node of F(1,1) is solved in double precision, on the determinant with its factor in
+#: w divided out (_f11_origin_root_w), where that resolves it to this (relative in w);
+#: the others in mpmath.
+F11_NODE_TOL = 1e-13
 #: mpmath nodes of F(1,1): this many, geometric from k a = 1e-4 to F11_X_MAX.
 F11_NODES = 48
 F11_X_MAX = 8.0
@@ -283,9 +287,10 @@ def _f11_dps(x: float, eta: float) -> int:
 
 def _f11_start(r: float, eta: float = 0.0):
     """F(1,1) from the origin to x_d, where the double determinant becomes trustworthy
-    (its noise at the roots below F11_NOISE_TARGET): nodes (x, w, dw/dx) solved in
-    mpmath on a geometric grid up to F11_X_MAX (a pipe: F11_X_MAX_PIPE), the origin
-    first. A pipe (radius ratio ``eta``) bends with the radius of gyration
+    (its noise at the roots below F11_NOISE_TARGET): nodes (x, w, dw/dx) on a geometric
+    grid up to F11_X_MAX (a pipe: F11_X_MAX_PIPE), the origin first, each solved in
+    double precision on the determinant over its factor in w where that resolves it to
+    F11_NODE_TOL, else in mpmath. A pipe (radius ratio ``eta``) bends with the radius of gyration
     sqrt(1 + eta^2) / 2 of its section. Raises TracerError if the determinant the
     trace uses does not resolve F(1,1) within that range."""
     # (a pipe whose 6x6 does not resolve F(1,1) is on the transfer matrix: _thin_wall)
@@ -330,7 +335,11 @@ def _f11_nodes(r: float, eta: float, thin: bool):
     for j, xi in enumerate(xs):
         if j > 0:
             w_guess = ws[-1] * (xi / xs[j - 1]) ** p
-        wi, si, ok = _mp_w(float(xi), w_guess, r, _f11_dps(float(xi), eta), 1, eta=eta)
+        got = _f11_origin_root_w(r, float(xi), w_guess, F11_NODE_TOL, MAX_ITER, eta)
+        if got is not None:
+            (wi, si, _), ok = got, True
+        else:
+            wi, si, ok = _mp_w(float(xi), w_guess, r, _f11_dps(float(xi), eta), 1, eta=eta)
         if not ok:
             raise TracerError(f"F(1,1) at nu = {nu:.6g}: its mpmath start did not converge at k a = {xi:.6g}")
         ws.append(wi)
@@ -841,6 +850,8 @@ def _origin_newton(r, x, w, rtol, maxiter, eta, max_shift, in_w):
     else:
         det = lambda xx, ww: f11_det(xx, ww, r)  # noqa: E731
         z_max = Z_MAX
+    if not max(abs(r * w * w - x * x), abs(w * w - x * x)) <= z_max:  # e.g. a root near a cutoff
+        return None
     v0 = w if in_w else x
     conv = False
     for _ in range(maxiter):

@@ -143,8 +143,12 @@ def _reference(r, w, only_l01, progress, order=0):
     s = roots.slope.copy()
     for i in range(x.size):
         if x[i] > 0:
+            # the extra digits pay for F(1,1)'s cancellation near the origin; the step
+            # tolerance stays REFERENCE_DPS's (10^(3 - dps) sat at the rounding floor
+            # there, 1e-44 at 47 digits, and converged by luck)
             dps = REFERENCE_DPS + (int(8 * math.log10(1.0 / x[i])) if order and x[i] < 1 else 0)
-            x[i], s[i], ok, _ = _mp_polish(roots.x[i], roots.w[i], r, dps, order=order)
+            x[i], s[i], ok, _ = _mp_polish(roots.x[i], roots.w[i], r, dps, order=order,
+                                           tol=10.0 ** (3 - REFERENCE_DPS))
             if not ok:
                 raise RuntimeError(f"reference polish failed at w={roots.w[i]}")
         progress.advance()
