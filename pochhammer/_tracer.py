@@ -702,8 +702,13 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
     where it started, the transfer matrix resolves it to rtol (thin_root_noise,
     thin_w_noise) and its backward error is at most max(BACKWARD_TOL, rtol); else None
     (the caller goes on to mpmath). Its rounding grows with
-    k (b - a), so it serves the low-frequency roots of thick walls (F(1,1) near k = 0)."""
+    k (b - a), so it serves the low-frequency roots of thick walls (F(1,1) near k = 0).
+    The resolution is judged where the root starts (it moves by at most the shift
+    allowed, over which the bound does not change), before any Newton step is spent."""
     tab = thin_table(eta, order)
+    resolution = (thin_w_noise if in_w else thin_root_noise)(np.array([x]), np.array([w]), r, tab)[0]
+    if not resolution <= rtol:
+        return None
     v0 = w if in_w else x
     for _ in range(THIN_RESCUE_ITER):
         D, Dx, Dw = thin_det(x, w, r, tab)
@@ -721,9 +726,6 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
         return None
     v = w if in_w else x
     if not abs(v - v0) <= max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise) * abs(v0):
-        return None
-    resolution = (thin_w_noise if in_w else thin_root_noise)(np.array([x]), np.array([w]), r, tab)[0]
-    if not resolution <= rtol:
         return None
     D, Dx, Dw = thin_det(x, w, r, tab)
     res = float(K._backward_error(x, w, D, Dx, Dw))
