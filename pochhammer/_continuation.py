@@ -126,8 +126,14 @@ def _grown(xs, W, S, rows):
 def _pre_value(x, pre_x, pre_w, pre_s):
     """Branch 0's value and slope at x <= pre_x[-1] from its given nodes (cubic Hermite):
     F(1,1) near the origin, from mpmath."""
-    i = min(np.searchsorted(pre_x, x) - 1, pre_x.shape[0] - 2)
-    i = max(i, 0)
+    lo, hi = 0, pre_x.shape[0] - 1  # bisection for the interval (np.searchsorted cost
+    while hi - lo > 1:              # 0.7 s of compiling)
+        mid = (lo + hi) // 2
+        if pre_x[mid] < x:
+            lo = mid
+        else:
+            hi = mid
+    i = lo
     return _hermite(x, pre_x[i], pre_x[i + 1], pre_w[i], pre_w[i + 1], pre_s[i], pre_s[i + 1])
 
 
@@ -246,18 +252,20 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
 def _grown_flat(xs, W, S, dev, rows):
     """The per-branch storage with twice the rows, the first ``rows`` copied."""
     cap = 2 * xs.shape[0]
-    out = (np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap))
-    out[0][:rows] = xs[:rows]
-    out[1][:rows] = W[:rows]
-    out[2][:rows] = S[:rows]
-    out[3][:rows] = dev[:rows]
-    return out
+    xs2, W2, S2, dev2 = np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap)
+    for i in range(rows):  # a loop: slice assignment cost 2 s of compiling here
+        xs2[i] = xs[i]
+        W2[i] = W[i]
+        S2[i] = S[i]
+        dev2[i] = dev[i]
+    return xs2, W2, S2, dev2
 
 
-def _gap_ok(xs, W, S, lo, hi, p, xn, wn, dev_j, above, gap_frac, margin, r, form, tab, newton_tol, maxit):
+def _gap_ok(xs, W, S, lo, hi, p, xn, wn, dev_j, side, gap_frac, margin, r, form, tab, newton_tol, maxit):
     """:func:`trace`'s gap test of a sample (xn, wn), reached by a corrector move dev_j,
-    against a neighbouring branch traced in samples ``lo:hi`` (``above``: the branch
-    above): strictly ordered, and dev_j at most gap_frac of the gap.
+    against a neighbouring branch traced in samples ``lo:hi`` (``side`` +1.0: the branch
+    above, -1.0: below; a float, not a bool, so that Numba compiles one version, not
+    one per literal): strictly ordered, and dev_j at most gap_frac of the gap.
 
     The neighbour's value is its cubic Hermite interpolant, trusted to ``margin`` (in w);
     closer calls solve the neighbour at xn by Newton from it, which must land within the
@@ -269,13 +277,13 @@ def _gap_ok(xs, W, S, lo, hi, p, xn, wn, dev_j, above, gap_frac, margin, r, form
     while p + 2 < hi and xs[p + 1] < xn:
         p += 1
     v, _ = _hermite(xn, xs[p], xs[p + 1], W[p], W[p + 1], S[p], S[p + 1])
-    gap = v - wn if above else wn - v
+    gap = side * (v - wn)
     if gap - margin > 0.0 and dev_j <= gap_frac * (gap - margin):
         return p
     ve, conv, _, _ = newton_w(xn, v, r, form, tab, newton_tol, maxit)
     if not conv or abs(ve - v) > margin:
         return -1
-    gap = ve - wn if above else wn - ve
+    gap = side * (ve - wn)
     if not (gap > 0.0 and dev_j <= gap_frac * gap):
         return -1
     return p
@@ -316,7 +324,7 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
         if n + 2 > xs.shape[0]:
             if 2 * xs.shape[0] > cap_max:
                 return STATUS_CAPACITY, xs, W, S, dev, start
-            xs, W, S, dev = _grown_flat(xs, W, S, dev, n)
+            xs, W, S, dev = _grown_flat(xs, W, S, dev, np.int64(n))  # not Literal[int](0)
         x = x_start
         w = w_start[b]
         s = slope_start[b]
@@ -354,7 +362,7 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
             # every branch has w > 0 for k > 0 (Newton can land on the mirror -w)
             ok = conv and wn > 0.0
             if ok and err <= 1.0 and b > 0:
-                q = _gap_ok(xs, W, S, start[b - 1], start[b], p_below, xn, wn, abs(wn - wp), False,
+                q = _gap_ok(xs, W, S, start[b - 1], start[b], p_below, xn, wn, abs(wn - wp), -1.0,
                             gap_frac, margin, r, form, tab, newton_tol, maxit)
                 ok = q >= 0
                 p_below = q if ok else p_below
@@ -393,7 +401,7 @@ def verify_each(xs, W, S, dev, start, r, form, tab, gap_frac, margin, newton_tol
     for b in range(nb - 1):
         p = start[b + 1]
         for j in range(start[b] + 1, start[b + 1]):
-            p = _gap_ok(xs, W, S, start[b + 1], start[b + 2], p, xs[j], W[j], dev[j], True, gap_frac,
+            p = _gap_ok(xs, W, S, start[b + 1], start[b + 2], p, xs[j], W[j], dev[j], 1.0, gap_frac,
                         margin, r, form, tab, newton_tol, maxit)
             if p < 0:
                 return j
