@@ -614,13 +614,14 @@ def _backward_error(x, w, D, Dx, Dw):
 
 @numba.njit(cache=True)
 def _before(wq_sorted, j, v, right):
-    """Whether query j lies before v's place (np.searchsorted's side "right" if ``right``)."""
-    return wq_sorted[j] <= v if right else wq_sorted[j] < v
+    """Whether query j lies before v's place (np.searchsorted's side "right" if ``right``
+    is 1.0, "left" if 0.0: a float, as :func:`_gap_ok`'s side)."""
+    return wq_sorted[j] <= v if right > 0.0 else wq_sorted[j] < v
 
 
 @numba.njit(cache=True)
 def _gallop(wq_sorted, v, p, right):
-    """np.searchsorted(wq_sorted, v, side) ("right" if ``right``), searched outward from
+    """np.searchsorted(wq_sorted, v, side) ("right" if ``right`` is 1.0), searched outward from
     index p: galloping, then bisection in the last gap (a branch's node values change
     little from node to node, so the answer is near the previous node's)."""
     n = wq_sorted.shape[0]
@@ -666,11 +667,11 @@ def _query_ranges(wq_sorted, nodes_w, node_start):
     first = np.zeros(n, dtype=np.int64)
     stop = np.zeros(n, dtype=np.int64)
     for b in range(node_start.shape[0] - 1):
-        p = 0
+        p = np.int64(0)  # not Literal[int](0): one compiled _gallop
         for i in range(node_start[b], node_start[b + 1]):
-            p = _gallop(wq_sorted, nodes_w[i], p, False)
+            p = _gallop(wq_sorted, nodes_w[i], p, 0.0)
             left[i] = p
-            right[i] = _gallop(wq_sorted, nodes_w[i], p, True)
+            right[i] = _gallop(wq_sorted, nodes_w[i], p, 1.0)
         for i in range(node_start[b], node_start[b + 1] - 1):
             if nodes_w[i + 1] > nodes_w[i]:
                 first[i], stop[i] = left[i], left[i + 1]

@@ -155,8 +155,8 @@ def _columns(x, w, r, a, S):
     cx, cwB = -2.0 * x, 2.0 * w
     vB = (S[0, 2], S[1, 2], S[2, 2], S[3, 2], S[4, 2], S[5, 2], S[6, 2], S[7, 2],
           S[0, 3], S[1, 3], S[2, 3], S[3, 3], S[4, 3], S[5, 3], S[6, 3], S[7, 3])
-    c0 = _quotient_column(x, w, r, m, a, S, 0, 1.0)
-    c1 = _quotient_column(x, w, r, m, a, S, 4, -1.0)
+    c0 = _quotient_column(x, w, r, m, a, S, np.int64(0), 1.0)  # int64: one compiled version
+    c1 = _quotient_column(x, w, r, m, a, S, np.int64(4), -1.0)
     c2 = _div_column(x, w, XB, m, a, vB, 0, 1.0, cx, cwB)
     c3 = _div_column(x, w, XB, m, a, vB, 4, -1.0, cx, cwB)
     c4 = _field_column(2, x, w, XB, B, m, a, _radial_entire(m, a, B, vB, 0, 1.0), cx, cwB)
@@ -168,7 +168,7 @@ def _columns(x, w, r, a, S):
 def _det(x, w, r, a, coefs):
     X = x * x
     S = _series(coefs, r * w * w - X, w * w - X)
-    return laplace6_compiled(_columns(x, w, r, a, S))
+    return laplace6_compiled(_columns(x, w, r, a, S), 0.0)
 
 
 @numba.njit(cache=True)
@@ -179,11 +179,11 @@ def _noise(x, w, r, a, coefs, signs, in_w):
     laplace6_compiled's first-order bound (the rule of the plain 6x6), over |x D~_x| (|w D~_w|)."""
     X = x * x
     S = _series(coefs, r * w * w - X, w * w - X)
-    D, Dx, Dw = laplace6_compiled(_columns(x, w, r, a, S))
-    worst = VALUE_ULPS * 2.220446049250313e-16 * laplace6_compiled(_columns(x, w, r, a, S), True)[2]
+    D, Dx, Dw = laplace6_compiled(_columns(x, w, r, a, S), 0.0)
+    worst = VALUE_ULPS * 2.220446049250313e-16 * laplace6_compiled(_columns(x, w, r, a, S), 1.0)[2]
     for p in range(signs.shape[0]):
         Sp = S * (1.0 + 2.220446049250313e-16 * signs[p])
-        worst = max(worst, abs(laplace6_compiled(_columns(x, w, r, a, Sp))[0] - D))
+        worst = max(worst, abs(laplace6_compiled(_columns(x, w, r, a, Sp), 0.0)[0] - D))
     den = abs(w * Dw) if in_w else abs(x * Dx)
     return worst / den if den > 0.0 else math.inf
 

@@ -504,12 +504,14 @@ _SPLIT_SIGN = np.array([sp[6] for sp in _SPLITS])
 
 
 @numba.njit(cache=True)
-def laplace6_compiled(cols, noise=False):
+def laplace6_compiled(cols, noise):
     """:func:`laplace6` for the compiled kernels, a third of its arithmetic: each half's
     2x2 minors of its last two rows (with their x- and w-partials, or for ``noise`` the
     permanents) are formed once for the 15 column pairs and shared by the 20 triples
     that expand along the first row. D is bit for bit laplace6's (the same products in
-    the same order); the partials differ by rounding. (laplace6 stays for mpmath.)"""
+    the same order); the partials differ by rounding. (laplace6 stays for mpmath.)
+    ``noise`` is 1.0 for laplace6's noise=True, 0.0 otherwise: a float, not a bool, so
+    that Numba compiles one version rather than one per literal."""
     M = np.empty((3, 6, 6))  # [value / x-partial / w-partial, row, column]
     for c in range(6):
         for t in range(3):
@@ -525,7 +527,7 @@ def laplace6_compiled(cols, noise=False):
             m[0, p] = u1a * u2b - u1b * u2a
             m[1, p] = (M[1, o + 1, a] * u2b + u1a * M[1, o + 2, b]
                        - M[1, o + 1, b] * u2a - u1b * M[1, o + 2, a])
-            if noise:
+            if noise > 0.0:
                 m[2, p] = abs(u1a * u2b) + abs(u1b * u2a)
             else:
                 m[2, p] = (M[2, o + 1, a] * u2b + u1a * M[2, o + 2, b]
@@ -537,7 +539,7 @@ def laplace6_compiled(cols, noise=False):
             T[h, 0, n] = ei * m[0, pjk] - ej * m[0, pik] + ek * m[0, pij]
             T[h, 1, n] = (M[1, o, i] * m[0, pjk] + ei * m[1, pjk] - M[1, o, j] * m[0, pik] - ej * m[1, pik]
                           + M[1, o, k] * m[0, pij] + ek * m[1, pij])
-            if noise:
+            if noise > 0.0:
                 T[h, 2, n] = abs(ei) * m[2, pjk] + abs(ej) * m[2, pik] + abs(ek) * m[2, pij]
             else:
                 T[h, 2, n] = (M[2, o, i] * m[0, pjk] + ei * m[2, pjk] - M[2, o, j] * m[0, pik]
@@ -549,7 +551,7 @@ def laplace6_compiled(cols, noise=False):
         ta, tb = T[0, 0, n], T[1, 0, c]
         D += sg * ta * tb
         Dx += sg * (T[0, 1, n] * tb + ta * T[1, 1, c])
-        if noise:
+        if noise > 0.0:
             Dw += T[0, 2, n] * abs(tb) + abs(ta) * T[1, 2, c]
         else:
             Dw += sg * (T[0, 2, n] * tb + ta * T[1, 2, c])
@@ -561,7 +563,7 @@ def combine_pipe_f(x, w, r, m, a, modA, vA, modB, vB, noise=False):
     """(D, D_x, D_w) of the pipe's F(m,n) matrix (with ``noise``: (D, D_x, N), see
     :func:`laplace6`), from the field data of :func:`pipe_f_values`."""
     cols, sign = pipe_f_columns(x, w, r, m, a, modA, vA, modB, vB)
-    D, Dx, Dw = laplace6_compiled(cols, noise)
+    D, Dx, Dw = laplace6_compiled(cols, 1.0 if noise else 0.0)
     if noise:
         return sign * D, sign * Dx, Dw
     return sign * D, sign * Dx, sign * Dw

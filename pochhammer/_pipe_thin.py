@@ -147,27 +147,41 @@ def propagate_span(r0, r1, x, w, q, m, nc, nbig):
     tab = np.empty((nl, nl, 6, nc))
     z0 = np.empty((6, nc))
     z1 = np.empty((6, nc))
-    z2 = np.empty((6, nc))
     fz = np.empty((6, nc))
+    # element loops, not array expressions: the same arithmetic, and each expression had
+    # cost its own compiled kernel (about 6 s of the first pipe F(m,n) call's compiling)
     for big in range(nbig):
         s0 = eta + big * H
         for j in range(nl):
             n = 2 * (j + 1)
             h = H / n
-            z0[:, :] = Y
+            for a in range(6):
+                for c in range(nc):
+                    z0[a, c] = Y[a, c]
             _rhs(s0, z0, fz, x, w, q, m, nc)
-            z1[:, :] = z0 + h * fz
+            for a in range(6):
+                for c in range(nc):
+                    z1[a, c] = z0[a, c] + h * fz[a, c]
             for k in range(1, n):
                 _rhs(s0 + k * h, z1, fz, x, w, q, m, nc)
-                z2[:, :] = z0 + 2.0 * h * fz
-                z0[:, :] = z1
-                z1[:, :] = z2
+                for a in range(6):
+                    for c in range(nc):
+                        z2 = z0[a, c] + 2.0 * h * fz[a, c]
+                        z0[a, c] = z1[a, c]
+                        z1[a, c] = z2
             _rhs(s0 + H, z1, fz, x, w, q, m, nc)
-            tab[j, 0] = 0.5 * (z1 + z0 + h * fz)
+            for a in range(6):
+                for c in range(nc):
+                    tab[j, 0, a, c] = 0.5 * (z1[a, c] + z0[a, c] + h * fz[a, c])
             for i in range(1, j + 1):
                 ratio = ((j + 1.0) / (j + 1.0 - i)) ** 2
-                tab[j, i] = tab[j, i - 1] + (tab[j, i - 1] - tab[j - 1, i - 1]) / (ratio - 1.0)
-        Y[:, :] = tab[nl - 1, nl - 1]
+                for a in range(6):
+                    for c in range(nc):
+                        tab[j, i, a, c] = (tab[j, i - 1, a, c]
+                                           + (tab[j, i - 1, a, c] - tab[j - 1, i - 1, a, c]) / (ratio - 1.0))
+        for a in range(6):
+            for c in range(nc):
+                Y[a, c] = tab[nl - 1, nl - 1, a, c]
     return Y
 
 
@@ -195,7 +209,7 @@ def thin_det(x, w, q, tab):
     """(D, D_x, D_w) of D = det Phi_tu at one point; ``tab`` from :func:`thin_table`."""
     eta = tab[0, 0, 0, 0]
     m = tab[0, 0, 0, 1]
-    Y = thin_propagator(eta, x, w, q, m, 18)
+    Y = thin_propagator(eta, x, w, q, m, np.int64(18))  # int64, not Literal[int]: one compiled version
     P = Y[3:6, 0:3]
     C = _cofactors(P)
     Dx = 0.0
@@ -221,7 +235,7 @@ def _noise(x, w, q, tab):
     spread = 0.0
     P = np.empty((3, 3))
     for k in range(1, SPREAD_VARIANTS + 1):
-        Y = _propagate(eta, x, w, q, m, 6, n + k)
+        Y = _propagate(eta, x, w, q, m, np.int64(6), n + k)
         P[:, :] = Y[3:6, 0:3]
         spread = max(spread, abs(_det3(P) - D))
     C = _cofactors(P)

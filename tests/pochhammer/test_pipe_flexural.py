@@ -301,7 +301,7 @@ def test_the_compiled_expansion_is_the_plain_one():
         cols = tuple(tuple(tuple(float(v) for v in rng.normal(size=6) * 10 ** rng.uniform(-3, 3, size=6))
                            for _ in range(3)) for _ in range(6))
         for noise in (False, True):
-            a, b = laplace6(cols, noise), laplace6_compiled(cols, noise)
+            a, b = laplace6(cols, noise), laplace6_compiled(cols, 1.0 if noise else 0.0)
             assert a[0] == b[0]
             scale = laplace6(cols, True)[2]  # the permanent-type bound of D's terms
             assert abs(a[1] - b[1]) <= 1e-11 * (abs(a[1]) + scale)
