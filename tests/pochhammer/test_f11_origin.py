@@ -79,3 +79,24 @@ def test_where_the_quotient_does_not_resolve_the_root_mpmath_takes_it():
     roots = T.solve_roots(r, np.array([w]), order=1)
     xr = _oracle_root(r, w, x0)
     assert abs(roots.x[0] - float(xr)) <= 2e-12 * float(xr)
+
+
+def test_the_other_view_takes_them_in_double_precision_too(monkeypatch):
+    """frequencies_at's view (Newton in w at fixed k a 0.05-0.25, below x_d, nu = 0.3):
+    F(1,1) on the quotient, no mpmath, each w a root of the oracle to 2e-12 (its Newton
+    step from it, in mpmath at 60 digits)."""
+    import pochhammer._kview as kview
+
+    calls = []
+    real = kview._mp_w
+    monkeypatch.setattr(kview, "_mp_w", lambda *a, **k: calls.append(a) or real(*a, **k))
+    r = speed_ratio_squared(0.3)
+    x = np.array([0.05, 0.1, 0.25])
+    assert x[-1] < T._f11_start(r)[0][-1]
+    q, mode, w, _, conv, _, _ = kview.frequencies_dimensionless(r, x, 2.0, order=1)
+    assert conv.all() and not calls
+    with mpmath.workdps(60):
+        for i in np.flatnonzero(mode == 1):
+            f = lambda t: det_mp(1, mpmath.mpf(x[q[i]]), t, r)  # noqa: E731
+            wm = mpmath.mpf(w[i])
+            assert abs(f(wm) / mpmath.diff(f, wm)) <= 2e-12 * w[i], (x[q[i]], w[i])
