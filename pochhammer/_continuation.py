@@ -125,7 +125,7 @@ def _grown(xs, W, S, rows):
 @numba.njit(cache=True)
 def _pre_value(x, pre_x, pre_w, pre_s):
     """Branch 0's value and slope at x <= pre_x[-1] from its given nodes (cubic Hermite):
-    F(1,1) near the origin, from mpmath."""
+    F(1,1) near the origin, from its nodes solved apart (_tracer._f11_start)."""
     lo, hi = 0, pre_x.shape[0] - 1  # bisection for the interval (np.searchsorted cost
     while hi - lo > 1:              # 0.7 s of compiling)
         mid = (lo + hi) // 2
@@ -151,7 +151,7 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
 
     Up to ``x = pre_x[-1]`` branch 0 is not solved but interpolated (cubic Hermite) from
     the given nodes ``(pre_x, pre_w, pre_s)`` (empty: not used): F(1,1) near the origin,
-    where the double-precision determinant is too noisy, comes from mpmath.
+    where the double-precision determinant is too noisy, comes from nodes solved apart.
 
     Storage starts at ``cap`` samples and doubles when full, up to ``cap_max``.
 
@@ -690,7 +690,7 @@ def _isolated(b, i, nodes_x, nodes_w, node_start, p_below, p_above, newton_tol, 
     the band and the branch above over it; each is monotone between its nodes, so its
     nodes bound it. Branch b + 1 must be traced over the whole interval (the highest
     traced branch never is isolated). Branch 0's nodes below ``x_exact0`` interpolate
-    its mpmath nodes (F(1,1) near the origin) rather than being roots: no bound there.
+    its nodes solved apart (F(1,1) near the origin) rather than being roots: no bound there.
     Returns (isolated, p_below, p_above), the neighbours' search positions for the next
     interval.
     """

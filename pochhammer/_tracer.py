@@ -214,7 +214,7 @@ F11_NOISE_TARGET_PIPE = 1e-8
 #: w divided out (_f11_origin_root_w), where that resolves it to this (relative in w);
 #: the others in mpmath.
 F11_NODE_TOL = 1e-13
-#: mpmath nodes of F(1,1): this many, geometric from k a = 1e-4 to F11_X_MAX.
+#: Nodes of F(1,1): this many, geometric from k a = 1e-4 to F11_X_MAX.
 F11_NODES = 48
 F11_X_MAX = 8.0
 #: A pipe's F(1,1) costs about ten times as much per mpmath evaluation (a 6x6 and series
@@ -386,7 +386,7 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta=0.0):
         while e < w_start.size and w_start[e] - w_start[e - 1] <= COINCIDENT_TOL * max(1.0, w_start[e]):
             e += 1
         if e - b == 1:
-            if b == 0 and pre[0].size > 1:  # F(1,1): its mpmath nodes
+            if b == 0 and pre[0].size > 1:  # F(1,1): its nodes
                 w[b], s[b] = _f11_start_value(r, x, eta)
             else:
                 guess = w_start[b] + slope_start[b] * x + 0.5 * curv_start[b] * x * x
@@ -419,7 +419,7 @@ def _split_start(r, form, w_start, slope_start, curv_start, pre, tab, eta=0.0):
 
 
 def _f11_start_value(r: float, x: float, eta: float = 0.0) -> tuple:
-    """(w, dw/dx) of F(1,1) at x <= x_d, the cubic Hermite interpolant of its mpmath nodes
+    """(w, dw/dx) of F(1,1) at x <= x_d, the cubic Hermite interpolant of its nodes
     (the values the kernel's branch 0 takes there)."""
     px, pw, ps = _f11_start(r, eta)
     i = min(max(int(np.searchsorted(px, x)) - 1, 0), px.size - 2)
@@ -900,7 +900,7 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
     cancellation, where it resolves the root to rtol (:func:`_f11_origin_root`: down to
     k a ~ 0.03, a pipe of radius ratio 0.5 to k b ~ 0.1, at rtol 1e-12); the rest
     by Newton in mpmath from ``guess`` (the double-precision root, if given and positive:
-    near x_d it is good to ~1e-13, so one or two steps do) or from the mpmath nodes of the
+    near x_d it is good to ~1e-13, so one or two steps do) or from the nodes of the
     branch, with enough digits for the cancellation. Returns (x, dw/dx, converged,
     residual, reason)."""
     nu = poisson_ratio_of(r)
@@ -984,7 +984,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     w_max = float(ws[-1]) if ws[-1] > 0 else 1.0
     br, tab = _trace(r, w_max, rtol=rtol, order=order, eta=eta)
     form = _form(r, order, eta)
-    # F(1,1)'s nodes below the end of its mpmath start interpolate those (not roots)
+    # F(1,1)'s nodes below the end of its start (_f11_start) interpolate those (not roots)
     x_exact0 = float(_f11_start(r, eta)[0][-1]) if order == 1 else 0.0
     qi, mode, x, slope, conv, res = K.family(form).solve_queries(
         ws, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form, tab, rtol, NEWTON_TOL,
