@@ -242,7 +242,7 @@ def trace(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w, pre_
         if nact == 1 and W[j, 0] > w_drop and S[j, 0] > 0.0:
             end[0] = j + 1
             nact = 0
-        h = min(h_max, h * _step_factor(True, err))
+        h = min(h_max, h * _step_factor(ok, err))  # ok here (one compiled version)
     for b in range(nact):
         end[b] = j + 1
     return status, j + 1, xs, W, S, end
@@ -383,7 +383,7 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
                 x_out = min(x_out, x)
                 if x >= x_out_below:
                     break
-            h = min(h_max, h * _step_factor(True, err))
+            h = min(h_max, h * _step_factor(ok, err))  # ok here (one compiled version)
         x_out_below = x_out
         start[b + 1] = n
     return STATUS_OK, xs, W, S, dev, start

@@ -179,8 +179,9 @@ def _noise(x, w, r, a, coefs, signs, in_w):
     laplace6_compiled's first-order bound (the rule of the plain 6x6), over |x D~_x| (|w D~_w|)."""
     X = x * x
     S = _series(coefs, r * w * w - X, w * w - X)
-    D, Dx, Dw = laplace6_compiled(_columns(x, w, r, a, S), 0.0)
-    worst = VALUE_ULPS * 2.220446049250313e-16 * laplace6_compiled(_columns(x, w, r, a, S), 1.0)[2]
+    cols = _columns(x, w, r, a, S)
+    D, Dx, Dw = laplace6_compiled(cols, 0.0)
+    worst = VALUE_ULPS * 2.220446049250313e-16 * laplace6_compiled(cols, 1.0)[2]
     for p in range(signs.shape[0]):
         Sp = S * (1.0 + 2.220446049250313e-16 * signs[p])
         worst = max(worst, abs(laplace6_compiled(_columns(x, w, r, a, Sp), 0.0)[0] - D))

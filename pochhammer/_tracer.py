@@ -19,6 +19,7 @@ from . import _kernels as K
 from ._f11_origin import Z_MAX, f11_det, f11_noise
 from ._pipe_f11_origin import Z_MAX_PIPE, pipe_f11_det, pipe_f11_noise
 from ._bessel_table import bessel_table
+from ._continuation import _pre_value
 from ._determinant import combine
 from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
 from ._pipe_flexural import (mp_pipe_f_determinant, pipe_f_cutoffs, pipe_f_root_noise, pipe_f_table,
@@ -422,8 +423,7 @@ def _f11_start_value(r: float, x: float, eta: float = 0.0) -> tuple:
     """(w, dw/dx) of F(1,1) at x <= x_d, the cubic Hermite interpolant of its nodes
     (the values the kernel's branch 0 takes there)."""
     px, pw, ps = _f11_start(r, eta)
-    i = min(max(int(np.searchsorted(px, x)) - 1, 0), px.size - 2)
-    return K._hermite(x, px[i], px[i + 1], pw[i], pw[i + 1], ps[i], ps[i + 1])
+    return _pre_value(float(x), px, pw, ps)
 
 
 #: Why a thin pipe's F(m,n) can fail: appended to the tracer's error.
