@@ -66,6 +66,7 @@ import numpy as np
 from numba.extending import register_jitable
 
 from ._bessel_table import PIECE_WIDTH, _clenshaw, table_frame
+from ._mp_bessel import ik_n, jy_n
 from ._pipe_longitudinal import _det4, _perm4
 
 __all__ = ["pipe_f_table", "pipe_f_det", "combine_pipe_f", "mp_pipe_f_determinant",
@@ -216,18 +217,23 @@ def _scaled_mp(ctx, c, a, m):
     the same 16 slots as the table's outer pieces (a positive scale apart)."""
     s = ctx.sqrt(abs(c))
     pos = c > 0
-    fz, fw = (ctx.besselj, ctx.bessely) if pos else (ctx.besseli, ctx.besselk)
-    vals, ders = [], []
+    pair = jy_n if pos else ik_n
     g = 1 / (2 * s) if pos else -1 / (2 * s)  # d/dc = (d/ds) / (dc/ds)
-    for f, sgn in ((fz, 1), (fw, -1)):
+    m = int(m)
+    at = {}
+    for rho in (a, ctx.mpf(1)):
+        z = s * rho
+        at[rho] = z, pair(ctx, m, z), pair(ctx, m - 1, z)
+    vals, ders = [], []
+    for j, sgn in ((0, 1), (1, -1)):  # (J, Y) or (I, K)
         for rho in (a, ctx.mpf(1)):
-            z = s * rho
-            F = f(m, z)
+            z, now, below = at[rho]
+            F = now[j]
             if pos:
-                dF = f(m - 1, z) - m * F / z
+                dF = below[j] - m * F / z
                 ddF = -dF / z - (1 - m * m / (z * z)) * F
             else:
-                dF = (f(m - 1, z) if sgn > 0 else -f(m - 1, z)) - m * F / z
+                dF = (below[j] if sgn > 0 else -below[j]) - m * F / z
                 ddF = -dF / z + (1 + m * m / (z * z)) * F
             vals += [F, s * dF]
             ders += [rho * dF * g, (dF + z * ddF) * g]

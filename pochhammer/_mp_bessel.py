@@ -1,0 +1,112 @@
+"""Bessel functions of integer order n >= 0 and of the second kind, Y_n and K_n, with
+J_n and I_n from the same series, in mpmath for real z > 0.
+
+mpmath's ``bessely`` and ``besselk`` at integer order take the limit of the formula for
+non-integer order (0.5-9 ms each at 35 digits), and the pipe's mpmath polish needs eight
+of them per determinant. The power series of DLMF 10.8.1 and 10.31.1,
+
+    Y_n(z) = -(z/2)^-n / pi  sum_{k<n} (n-k-1)!/k! (z^2/4)^k  +  (2/pi) ln(z/2) J_n(z)
+             - (z/2)^n / pi  sum_k [psi(k+1) + psi(n+k+1)] (-z^2/4)^k / (k! (n+k)!),
+    K_n(z) = (z/2)^-n / 2  sum_{k<n} (n-k-1)!/k! (-z^2/4)^k  +  (-1)^(n+1) ln(z/2) I_n(z)
+             + (-1)^n (z/2)^n / 2  sum_k [psi(k+1) + psi(n+k+1)] (z^2/4)^k / (k! (n+k)!),
+
+summed in fixed point (Python integers) cost about a hundredth of that. J_n (I_n) is
+(z/2)^n times the same series without the digamma factor. The alternating sums of Y
+cancel to about e^-z of their largest term, K's to about e^-2z, so they are summed with
+that many more bits (GUARD_BITS on top).
+
+References
+----------
+NIST Digital Library of Mathematical Functions, 10.8.1, 10.25.2, 10.31.1.
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["jy_n", "ik_n"]
+
+#: Bits summed beyond the context's precision and the series' cancellation.
+GUARD_BITS = 20
+
+
+def _series(n: int, q_fixed: int, sign: int, wp: int):
+    """Fixed-point (scaled by 2^wp) sums S0 = sum_k s^k / (k! (n+k)!) and
+    S1 = sum_k (H_k + H_{n+k}) s^k / (k! (n+k)!), s = sign * z^2 / 4."""
+    one = 1 << wp
+    term = one // math.factorial(n)
+    s0 = term
+    h_k, h_nk = 0, sum(one // j for j in range(1, n + 1))
+    s1 = h_nk * term >> wp
+    k = 0
+    while True:
+        k += 1
+        term = (term * q_fixed >> wp) // (k * (n + k))
+        if sign < 0:
+            term = -term
+        h_k += one // k
+        h_nk += one // (n + k)
+        s0 += term
+        s1 += (h_k + h_nk) * term >> wp
+        if term == 0 or (k * (n + k) > (q_fixed >> wp) and abs(term) * (k + n + 2) < 2):
+            return s0, s1
+
+
+def _finite(n: int, q_fixed: int, sign: int, wp: int) -> int:
+    """Fixed-point sum_{k<n} (n-k-1)!/k! (sign z^2/4)^k."""
+    one = 1 << wp
+    total, power = 0, one
+    for k in range(n):
+        total += math.factorial(n - k - 1) * power // math.factorial(k)
+        power = power * q_fixed >> wp
+        if sign < 0:
+            power = -power
+    return total
+
+
+def _pair(ctx, n: int, z, modified: bool):
+    from mpmath.libmp import from_man_exp, to_fixed  # mpmath loads when first needed
+
+    if n < 0 or int(n) != n:
+        raise ValueError(f"n={n!r} must be an integer >= 0")
+    z = ctx.convert(z)
+    if not z > 0:
+        raise ValueError(f"z={z} must be real and > 0")
+    n = int(n)
+    zf = float(z)
+    # the series start at 1 / n! (fixed point): log2(n!) bits for their relative precision
+    wp = (ctx.prec + GUARD_BITS + int((2.9 if modified else 1.5) * zf)
+          + int(math.lgamma(n + 1) / math.log(2.0)) + 1)
+    if zf < 1.0:  # (z/2)^-n: the finite sum's leading term dwarfs the rest
+        wp += int(n * math.log2(2.0 / zf)) + 1
+    with ctx.workprec(wp):
+        h = z / 2
+        q_fixed = to_fixed((h * h)._mpf_, wp)
+        # Y: the infinite series in -z^2/4; K: in +z^2/4. The finite sums the other way.
+        s0, s1 = _series(n, q_fixed, 1 if modified else -1, wp)
+        fin = _finite(n, q_fixed, -1 if modified else 1, wp)
+        S0 = ctx.make_mpf(from_man_exp(s0, -wp))
+        S1 = ctx.make_mpf(from_man_exp(s1, -wp))
+        F = ctx.make_mpf(from_man_exp(fin, -wp))
+        hn = h ** n
+        first = hn * S0  # J_n or I_n
+        psi_sum = S1 - 2 * ctx.euler * S0
+        lg = ctx.ln(h)
+        if modified:
+            sgn = -1 if n % 2 else 1
+            second = F / (2 * hn) - sgn * lg * first + sgn * hn * psi_sum / 2
+        else:
+            second = (-F / hn + 2 * lg * first - hn * psi_sum) / ctx.pi
+    return +first, +second
+
+
+def jy_n(ctx, n: int, z):
+    """(J_n(z), Y_n(z)) at the precision of the mpmath context ``ctx``; integer n >= 0,
+    real z > 0."""
+    return _pair(ctx, n, z, False)
+
+
+def ik_n(ctx, n: int, z):
+    """(I_n(z), K_n(z)) at the precision of the mpmath context ``ctx``; integer n >= 0,
+    real z > 0."""
+    return _pair(ctx, n, z, True)

@@ -1,0 +1,46 @@
+"""Y_n, K_n (and J_n, I_n from the same series) against mpmath's own besselj, bessely,
+besseli and besselk (which take the limit of the non-integer formula: no shared code),
+evaluated at 20 more digits."""
+
+import mpmath
+import pytest
+
+from pochhammer._mp_bessel import ik_n, jy_n
+
+Z = [1e-8, 0.01, 0.3, 1.0, 2.404825557695773, 3.8317059702075125, 7.3, 13.0, 18.9, 33.0, 61.0]
+
+
+@pytest.mark.parametrize("dps", [20, 35, 60])
+@pytest.mark.parametrize("n", [0, 1, 2, 5, 11])
+def test_series_equal_mpmaths_functions(dps, n):
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    tol = ctx.mpf(10) ** (3 - dps)
+    for z in Z:
+        z = ctx.mpf(z)
+        J, Y = jy_n(ctx, n, z)
+        In, K = ik_n(ctx, n, z)
+        with ctx.workdps(dps + 20):
+            rJ, rY = ctx.besselj(n, z), ctx.bessely(n, z)
+            rI, rK = ctx.besseli(n, z), ctx.besselk(n, z)
+            modulus = ctx.hypot(rJ, rY)  # J, Y oscillate: error on their common scale
+            assert abs(J - rJ) <= tol * modulus and abs(Y - rY) <= tol * modulus, (n, z)
+            assert abs(In - rI) <= tol * rI and abs(K - rK) <= tol * rK, (n, z)
+
+
+def test_the_context_precision_is_the_result_precision():
+    """The result is rounded to the caller's precision and the context's is unchanged."""
+    ctx = mpmath.MPContext()
+    ctx.dps = 30
+    prec = ctx.prec
+    J, Y = jy_n(ctx, 3, ctx.mpf(5))
+    assert ctx.prec == prec
+    assert J._mpf_ == (+J)._mpf_ and Y._mpf_ == (+Y)._mpf_
+
+
+@pytest.mark.parametrize("n,z,match", [(-1, 1.0, "n=-1"), (1.5, 1.0, "n=1.5"), (1, 0.0, "z=0"),
+                                       (1, -2.0, "z=-2")])
+def test_bad_input_is_refused(n, z, match):
+    ctx = mpmath.MPContext()
+    with pytest.raises(ValueError, match=match):
+        jy_n(ctx, n, z)
