@@ -598,22 +598,57 @@ def _mp_context(dps: int):
     return ctx
 
 
+#: Newton's first mpmath step from a double root is accepted alone when
+#: ONE_STEP_SAFETY * kappa * step^2 <= tol |x| (kappa = |D_xx / (2 D_x)|, estimated in
+#: double precision by :func:`newton_curvature`): the error left after a step from
+#: x0 is kappa (x0 - x*)^2 to leading order, and |x0 - x*| is the step to leading order.
+ONE_STEP_SAFETY = 1e3
+#: ... estimated by central differences of the double D_x and dw/dx over
+#: CURVATURE_STEP * x; only for roots the double determinant resolves to
+#: ONE_STEP_NOISE (relative) or better, so that those differences are good to
+#: ONE_STEP_NOISE / CURVATURE_STEP = 1e-5 relative.
+CURVATURE_STEP = 1e-4
+ONE_STEP_NOISE = 1e-9
+
+
+def newton_curvature(x: float, w: float, r: float, form: int, tab) -> tuple | None:
+    """(|D_xx / (2 D_x)|, d(dw/dx)/dx) at the point (x, w) from central differences
+    of the double-precision determinant's partials over ``CURVATURE_STEP * x`` (in
+    units of 1/x); None if a partial there is zero or not finite."""
+    det = K.family(form).det3
+    h = CURVATURE_STEP * x
+    _, dx0, _ = det(x, w, r, form, tab)
+    _, dxp, dwp = det(x + h, w, r, form, tab)
+    _, dxm, dwm = det(x - h, w, r, form, tab)
+    vals = (dx0, dxp, dwp, dxm, dwm)
+    if not all(math.isfinite(v) and v != 0.0 for v in vals):
+        return None
+    kappa = abs(dxp - dxm) / (4.0 * h * abs(dx0))
+    return kappa, (-dxp / dwp + dxm / dwm) / (2.0 * h)
+
+
 def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
                tol: float | None = None, order: int = 0, max_shift: float = MPMATH_MAX_SHIFT,
-               eta: float = 0.0):
+               eta: float = 0.0, curvature: tuple | None = None):
     """Newton in x at fixed w at ``dps`` digits, until a step is below ``tol`` relative
     (default 10^(3 - dps)). Returns (x, dw/dx, converged, residual); a root that moved
     by more than ``max_shift`` (relative) from x, or to x <= 0, has not converged.
     Once converged, dw/dx and the residual are those of the last iterate evaluated
     (within ``tol`` of x; Newton's step from it makes x's own residual about its square,
     so the residual returned bounds it), which saves a third of a pipe's polish.
+    ``curvature``: (kappa, slope rate) of :func:`newton_curvature` at x; with it, the
+    first step alone is accepted when ONE_STEP_SAFETY * kappa * step^2 <= tol |x|
+    (quadratic convergence from a start already near the root: half a pipe's polish),
+    and dw/dx is carried from x to the new x by the slope rate (the residual returned
+    is x's, which bounds the new x's).
     It works in this thread's private context (:func:`_mp_context`).
     """
     ctx = _mp_context(dps)
     xm, wm, rm = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
     tol = ctx.mpf(10) ** (-dps + 3) if tol is None else ctx.mpf(tol)
     ok = False
-    for _ in range(maxiter):
+    slope_shift = 0.0
+    for it in range(maxiter):
         D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
         if Dx == 0:
             break
@@ -623,6 +658,12 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
         if abs(step) <= tol * abs(xm):
             ok = True
             break
+        if it == 0 and curvature is not None:
+            s = float(step)
+            if ONE_STEP_SAFETY * curvature[0] * s * s <= float(tol) * abs(float(xm)):
+                ok = True
+                slope_shift = -curvature[1] * s
+                break
     if ok:
         den = abs(x_eval * Dx) + abs(wm * Dw)
     else:
@@ -630,7 +671,7 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
         den = abs(xm * Dx) + abs(wm * Dw)
     res = float(abs(D) / den) if den else 0.0
     moved = abs(float(xm) - x) > max_shift * max(abs(x), 1e-300) or not xm > 0
-    return float(xm), float(-Dx / Dw), ok and not moved, res
+    return float(xm), float(-Dx / Dw) + slope_shift, ok and not moved, res
 
 
 def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res, form):
@@ -758,8 +799,10 @@ def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason,
                 conv[i], reason[i] = True, ""
                 continue
         dps = noisy_dps(noise[i])
+        curv = (newton_curvature(float(x[i]), float(wq[i]), r, form, tab)
+                if noise[i] <= ONE_STEP_NOISE else None)
         xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=1e-3 * rtol, order=order,
-                                    max_shift=shift, eta=eta)
+                                    max_shift=shift, eta=eta, curvature=curv)
         apart[i] = True
         if ok and ri <= max(BACKWARD_TOL, rtol):
             x[i], slope[i], conv[i], res[i], reason[i] = xi, si, True, ri, ""

@@ -247,6 +247,53 @@ def test_roots_the_6x6_cannot_resolve_are_solved_on_the_transfer_matrix(monkeypa
         assert abs(mp_root_near(1, x, w, r, 0.5, dps=40) - x) <= 1e-11 * x, (x, w)
 
 
+
+def _oracle_slope(m, x, w, ratio, eta, dps=60, h=1e-12):
+    """dw/dx = -D_x / D_w of the oracle's determinant at (x, w), by central differences
+    over h at ``dps`` digits (error h^2)."""
+    with mpmath.workdps(dps):
+        x, w, h = mpmath.mpf(x), mpmath.mpf(w), mpmath.mpf(h)
+        dx = mp_gazis_det(m, x + h, w, ratio, eta, dps) - mp_gazis_det(m, x - h, w, ratio, eta, dps)
+        dw = mp_gazis_det(m, x, w + h, ratio, eta, dps) - mp_gazis_det(m, x, w - h, ratio, eta, dps)
+        return float(-dx / dw)
+
+
+def test_roots_just_short_of_rtol_take_one_mpmath_step(monkeypatch):
+    """Four F(1,n) roots of W6's grid (nu 0.3, eta 0.5) whose 6x6 bound is 1.5e-12 to
+    1.1e-11, just above rtol 1e-12: one Newton step in mpmath from the double root,
+    certified by its quadratic convergence, gives the oracle's 40-digit root to 1e-14 and
+    the slope of its curve to 2e-14, on one mpmath evaluation per root. (The slope is
+    carried from the double root to the polished one: left where it was evaluated, it
+    is off by up to 2e-13 here.)"""
+    import pochhammer._tracer as tracer
+
+    polished, evaluations = [], []
+    real_polish, real_det = tracer._mp_polish, tracer.mp_determinant
+
+    def polish(*a, **k):
+        before = len(evaluations)
+        out = real_polish(*a, **k)
+        polished.append((a, len(evaluations) - before))
+        return out
+
+    monkeypatch.setattr(tracer, "_mp_polish", polish)
+    monkeypatch.setattr(tracer, "mp_determinant", lambda *a, **k: evaluations.append(a) or real_det(*a, **k))
+    r, eta = r_of(0.3), 0.5
+    w = np.linspace(0.01, 20.0, 1000)[[373, 945, 946, 952]]
+    roots = solve_roots(r, w, order=1, eta=eta)
+    assert roots.converged.all()
+    assert len(polished) >= 4  # the bound still sends them to mpmath
+    assert [n for _, n in polished] == [1] * len(polished)
+    for a, _ in polished:
+        x0, wi = float(a[0]), float(a[1])
+        i = int(np.argmin(np.abs(roots.x - x0) + np.abs(roots.w - wi)))
+        x, s = roots.x[i], roots.slope[i]
+        ref = mp_root_near(1, x, wi, r, eta)
+        assert abs(ref - x) <= 1e-14 * x, (x, wi, ref)
+        ref_slope = _oracle_slope(1, ref, wi, r, eta)
+        assert abs(ref_slope - s) <= 2e-14 * abs(ref_slope), (x, wi, s, ref_slope)
+
+
 def test_the_other_view_solves_them_on_the_transfer_matrix_too(monkeypatch):
     """The same at fixed k (frequencies_at's view, Newton in w): the F(1,1) roots the
     6x6 leaves unresolved at k b 0.5-1.2 are resolved on the transfer matrix, equal to the
