@@ -10,7 +10,8 @@ of them per determinant. The power series of DLMF 10.8.1 and 10.31.1,
     K_n(z) = (z/2)^-n / 2  sum_{k<n} (n-k-1)!/k! (-z^2/4)^k  +  (-1)^(n+1) ln(z/2) I_n(z)
              + (-1)^n (z/2)^n / 2  sum_k [psi(k+1) + psi(n+k+1)] (z^2/4)^k / (k! (n+k)!),
 
-summed in fixed point (Python integers) cost about a hundredth of that. J_n (I_n) is
+summed in fixed point (Python integers) cost about a hundredth of that (up to
+z = SERIES_Z_MAX_K, SERIES_Z_MAX_Y; mpmath's own functions beyond). J_n (I_n) is
 (z/2)^n times the same series without the digamma factor. The alternating sums of Y
 cancel to about e^-z of their largest term, K's to about e^-2z, so they are summed with
 that many more bits (GUARD_BITS on top).
@@ -28,6 +29,11 @@ __all__ = ["jy_n", "ik_n"]
 
 #: Bits summed beyond the context's precision and the series' cancellation.
 GUARD_BITS = 20
+#: Beyond these z the series' cancellation costs more than mpmath's own functions, which
+#: switch to their asymptotic expansions there (measured at 35 digits: K_1 at z = 100,
+#: 0.6 ms by the series against 0.5 ms; Y_1 at 400, 3.0 against 3.2 ms): mpmath's then.
+SERIES_Z_MAX_Y = 300.0
+SERIES_Z_MAX_K = 80.0
 
 
 def _series(n: int, q_fixed: int, sign: int, wp: int):
@@ -74,6 +80,10 @@ def _pair(ctx, n: int, z, modified: bool):
         raise ValueError(f"z={z} must be real and > 0")
     n = int(n)
     zf = float(z)
+    if zf > (SERIES_Z_MAX_K if modified else SERIES_Z_MAX_Y):
+        if modified:
+            return ctx.besseli(n, z), ctx.besselk(n, z)
+        return ctx.besselj(n, z), ctx.bessely(n, z)
     # the series start at 1 / n! (fixed point): log2(n!) bits for their relative precision
     wp = (ctx.prec + GUARD_BITS + int((2.9 if modified else 1.5) * zf)
           + int(math.lgamma(n + 1) / math.log(2.0)) + 1)

@@ -7,7 +7,8 @@ import pytest
 
 from pochhammer._mp_bessel import ik_n, jy_n
 
-Z = [1e-8, 0.01, 0.3, 1.0, 2.404825557695773, 3.8317059702075125, 7.3, 13.0, 18.9, 33.0, 61.0]
+Z = [1e-8, 0.01, 0.3, 1.0, 2.404825557695773, 3.8317059702075125, 7.3, 13.0, 18.9, 33.0, 61.0, 79.0,
+     150.0]  # K beyond 80 and Y beyond 300: mpmath's own
 
 
 @pytest.mark.parametrize("dps", [20, 35, 60])
