@@ -87,8 +87,6 @@ def _pair(ctx, n: int, z, modified: bool):
     # the series start at 1 / n! (fixed point): log2(n!) bits for their relative precision
     wp = (ctx.prec + GUARD_BITS + int((2.9 if modified else 1.5) * zf)
           + int(math.lgamma(n + 1) / math.log(2.0)) + 1)
-    if zf < 1.0:  # (z/2)^-n: the finite sum's leading term dwarfs the rest
-        wp += int(n * math.log2(2.0 / zf)) + 1
     with ctx.workprec(wp):
         h = z / 2
         q_fixed = to_fixed((h * h)._mpf_, wp)

@@ -56,9 +56,13 @@ def torsional_zeros(eta: float, w_limit: float, *, precision: str = "double", dp
             if eta == 0.0:
                 zeros = np.array([float(mpmath.besseljzero(2, n + 1)) for n in range(zeros.size)])
             else:
+                from ._mp_bessel import jy_n
+
                 e = mpmath.mpf(eta)
-                f = lambda q: (mpmath.besselj(2, q * e) * mpmath.bessely(2, q)  # noqa: E731
-                               - mpmath.besselj(2, q) * mpmath.bessely(2, q * e))
+
+                def f(q):
+                    (ja, ya), (jb, yb) = jy_n(mpmath.mp, 2, q * e), jy_n(mpmath.mp, 2, q)
+                    return ja * yb - jb * ya
                 zeros = np.array([float(mpmath.findroot(f, mpmath.mpf(z))) for z in zeros])
     return zeros
 
