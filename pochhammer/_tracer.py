@@ -213,7 +213,7 @@ F11_NOISE_TARGET = 1e-13
 F11_NOISE_TARGET_PIPE = 1e-8
 #: A node of F(1,1) is solved in double precision, on the determinant with its factor in
 #: w divided out (_f11_origin_root_w), where that resolves it to this (relative in w);
-#: the others in mpmath.
+#: the others in mpmath, to a thousandth of it.
 F11_NODE_TOL = 1e-13
 #: Nodes of F(1,1): this many, geometric from k a = 1e-4 to F11_X_MAX.
 F11_NODES = 48
@@ -257,17 +257,18 @@ def _f11_noise(r: float, x: np.ndarray, w: np.ndarray, eta: float = 0.0,
 
 
 def _mp_w(x: float, w0: float, r: float, dps: int, order: int, maxiter: int = MAX_ITER,
-          eta: float = 0.0):
-    """Newton in w at fixed x at ``dps`` digits, to 1e-25 relative: (w, dw/dx, converged)."""
+          eta: float = 0.0, tol: float = 1e-25):
+    """Newton in w at fixed x at ``dps`` digits, until a step is below ``tol`` relative:
+    (w, dw/dx, converged). dw/dx is that of the last iterate evaluated, within ``tol``
+    of w (off by about tol relative, not worth another evaluation)."""
     ctx = _mp_context(dps)
     xm, wm, rm = ctx.mpf(x), ctx.mpf(w0), ctx.mpf(r)
-    tol = ctx.mpf(10) ** -25
+    tol = ctx.mpf(tol)
     for _ in range(maxiter):
         D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
         step = D / Dw
         wm -= step
         if abs(step) <= tol * abs(wm):
-            D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
             return float(wm), float(-Dx / Dw), wm > 0
     return float(wm), math.nan, False
 
@@ -340,7 +341,8 @@ def _f11_nodes(r: float, eta: float, thin: bool):
         if got is not None:
             (wi, si, _), ok = got, True
         else:
-            wi, si, ok = _mp_w(float(xi), w_guess, r, _f11_dps(float(xi), eta), 1, eta=eta)
+            wi, si, ok = _mp_w(float(xi), w_guess, r, _f11_dps(float(xi), eta), 1, eta=eta,
+                               tol=1e-3 * F11_NODE_TOL)
         if not ok:
             raise TracerError(f"F(1,1) at nu = {nu:.6g}: its mpmath start did not converge at k a = {xi:.6g}")
         ws.append(wi)
