@@ -7,6 +7,7 @@ import json
 import pytest
 
 from pochhammer.bench import run_dem_benchmark, run_tracer_benchmark
+from pochhammer.bench.tracer import TARGET_ROUNDS, interleaved_medians
 
 
 @pytest.mark.slow
@@ -20,6 +21,10 @@ def test_tracer_benchmark_quick(tmp_path):
             ("W4", "tracer"), ("W5", "tracer"), ("W6", "tracer")} <= methods
     s = res["summary"]
     assert s["w2_complete"] and s["w3_complete"] and s["fine_scan_complete"]
+    targets = [r for r in res["rows"] if r.get("timing") == "interleaved"]
+    assert sorted(r["workload"] for r in targets) == ["W2", "W3", "W4", "W5", "W6"]
+    assert all(r["runs"] == TARGET_ROUNDS and r["setting"].startswith("rtol=1e-12") for r in targets)
+    assert s["w6_pipe_f_warm_s"] == next(r["warm_s"] for r in targets if r["workload"] == "W6")
     assert res["cold"]["import_pochhammer_s"] > 0
 
 
@@ -28,3 +33,10 @@ def test_dem_benchmark_quick(tmp_path):
     res = run_dem_benchmark(json_path=tmp_path / "d.json", repeats=1, quick=True,
                             stream=open(tmp_path / "d.txt", "w"))
     assert res["dt_sweep"] and res["study_sweep"] and res["particle_steps_per_s"] > 0
+
+
+def test_interleaved_medians_call_every_workload_once_per_round():
+    calls = []
+    got = interleaved_medians({"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, 3)
+    assert calls == ["a", "b"] * 4  # one untimed call of each, then three rounds
+    assert set(got) == {"a", "b"} and all(t >= 0.0 for t in got.values())

@@ -13,7 +13,10 @@ W5, W6  W2's frequencies (omega b / c_s, b the outer radius) for every L(0,n) an
 
 For each tolerance ``rtol`` and for the mpmath path at several ``dps`` the table gives
 the largest error against a reference (every root polished by Newton's method in
-mpmath at ``REFERENCE_DPS`` digits) and the median warm time of several runs. Baselines
+mpmath at ``REFERENCE_DPS`` digits) and the median warm time of several runs; the
+workloads the targets compare (W2-W6 at rtol 1e-12) are timed interleaved, round by
+round (:func:`interleaved_medians`), so that their ratios do not depend on when each
+ran on a machine whose speed drifts. Baselines
 run on W2 in the same process: the plain SciPy approach (a phase-velocity grid per
 frequency, then ``brentq`` on every sign change), the same scan fine enough in k to find
 every root, and a Chebyshev-collocation eigen solver (:mod:`pochhammer.bench.collocation`,
@@ -28,9 +31,11 @@ from __future__ import annotations
 import math
 import os
 import platform
+import statistics
 import subprocess
 import sys
 import tempfile
+import time
 
 import numpy as np
 from scipy.optimize import brentq
@@ -43,7 +48,7 @@ from ..progress import Progress
 from ._common import check_output_paths, finish_loglog, loglog_axes, median_warm, write_outputs
 
 __all__ = ["run_tracer_benchmark", "plain_scipy_roots", "fine_scan_roots", "collocation_roots",
-           "REFERENCE_DPS", "TOLERANCES"]
+           "interleaved_medians", "REFERENCE_DPS", "TOLERANCES"]
 
 #: Digits of the mpmath reference every error is measured against.
 REFERENCE_DPS = 40
@@ -61,6 +66,25 @@ COLLOCATION_POINTS = (24, 28, 32, 36, 40, 44, 48, 56)
 COLLOCATION_TARGET = 1e-8
 #: Radius ratio (inner / outer) of the pipe workloads W5 and W6.
 PIPE_ETA = 0.5
+#: Rounds of the interleaved timing of the target workloads (W2-W6 at rtol 1e-12): each
+#: round calls every one once, and each reports its median over the rounds (at least
+#: ``repeats``). The machine's speed drifts by up to 2x over minutes; timed one after
+#: another, two workloads could fall in different phases and their ratio mislead.
+TARGET_ROUNDS = 9
+
+
+def interleaved_medians(calls: dict, rounds: int) -> dict:
+    """name -> median wall time (s) over ``rounds`` rounds, each of which calls every
+    function of ``calls`` once, in order, after one untimed call of each."""
+    for fn in calls.values():
+        fn()
+    times = {name: [] for name in calls}
+    for _ in range(rounds):
+        for name, fn in calls.items():
+            t = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t)
+    return {name: statistics.median(v) for name, v in times.items()}
 
 
 def _workloads(quick: bool):
@@ -249,21 +273,28 @@ def run_tracer_benchmark(*, json_path=None, plot_path=None, repeats: int = 5,
                              warm_s=t, runs=reps, found_of_reference=f"{found}/{ref[2].size}"))
             prog.advance()
         w4 = np.linspace(0.01, 20.0 if quick else 200.0, 1000)
-        t, roots = median_warm(lambda: solve_roots(r, w4), max(1, min(repeats, 3)))
-        rows.append(dict(workload="W4", method="tracer", setting="rtol=1e-12", roots=int(roots.x.size),
-                         complete=None, errors=(math.nan, math.nan, math.nan), warm_s=t,
-                         runs=max(1, min(repeats, 3))))
-        prog.advance()
-        for name, order in (("W5", 0), ("W6", 1)):
-            t, roots = median_warm(lambda: solve_roots(r, w, order=order, eta=PIPE_ETA), repeats)
-            rows.append(dict(workload=name, method="tracer", setting=f"rtol=1e-12, eta={PIPE_ETA:g}",
-                             roots=int(roots.x.size), complete=None,
-                             errors=(math.nan, math.nan, math.nan), warm_s=t, runs=repeats))
+        targets = {"W2": lambda: solve_roots(r, w), "W3": lambda: solve_roots(r, w, order=1),
+                   "W4": lambda: solve_roots(r, w4),
+                   "W5": lambda: solve_roots(r, w, order=0, eta=PIPE_ETA),
+                   "W6": lambda: solve_roots(r, w, order=1, eta=PIPE_ETA)}
+        for name in ("W4", "W5", "W6"):
+            roots = targets[name]()
+            setting = "rtol=1e-12" if name == "W4" else f"rtol=1e-12, eta={PIPE_ETA:g}"
+            rows.append(dict(workload=name, method="tracer", setting=setting, roots=int(roots.x.size),
+                             complete=None, errors=(math.nan, math.nan, math.nan)))
             prog.advance()
+        rounds = max(TARGET_ROUNDS, repeats)
+        timed = interleaved_medians(targets, rounds)
 
     def pick(wl, method, setting=None):
         return next(rw for rw in rows if rw["workload"] == wl and rw["method"] == method
-                    and (setting is None or rw["setting"] == setting))
+                    and (setting is None or rw["setting"].startswith(setting)))
+
+    # the targets' rows carry the interleaved medians (the ratios between them are what
+    # the targets are about; a slow phase of the machine now falls on all of them alike)
+    for name, t in timed.items():
+        rw = pick(name, "tracer", "rtol=1e-12")
+        rw.update(warm_s=t, runs=rounds, timing="interleaved")
 
     w2_12 = pick("W2", "tracer", "rtol=1e-12")
     w3_12 = pick("W3", "tracer", "rtol=1e-12")
@@ -303,6 +334,9 @@ def _print_table(result, stream):
               f"{comp:>8} {ek:9.1e} {ep:9.1e} {eg:9.1e} {1e3 * rw['warm_s']:9.2f}",
               file=stream)
     s, c = result["summary"], result["cold"]
+    rounds = next(rw["runs"] for rw in result["rows"] if rw.get("timing") == "interleaved")
+    print(f"W2-W6 at rtol=1e-12 timed interleaved: medians of {rounds} rounds, each calling every "
+          "one once", file=stream)
     print(f"W2 (L(0,n)) at rtol=1e-12: {1e3 * s['w2_rtol1e12_warm_s']:.2f} ms warm (median), all roots "
           f"found: {s['w2_complete']}; {s['speedup_vs_plain_scipy']:.0f}x the plain SciPy scan "
           f"(complete: {s['plain_scipy_complete']}), {s['speedup_vs_fine_scan']:.0f}x the complete "
