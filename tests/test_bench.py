@@ -35,8 +35,8 @@ def test_dem_benchmark_quick(tmp_path):
     assert res["dt_sweep"] and res["study_sweep"] and res["particle_steps_per_s"] > 0
 
 
-def test_interleaved_medians_call_every_workload_once_per_round():
+def test_interleaved_medians_time_every_workload_once_per_round():
     calls = []
     got = interleaved_medians({"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, 3)
-    assert calls == ["a", "b"] * 4  # one untimed call of each, then three rounds
+    assert calls == ["a", "a", "b", "b"] * 3  # each round: an untimed call, then the timed one
     assert set(got) == {"a", "b"} and all(t >= 0.0 for t in got.values())

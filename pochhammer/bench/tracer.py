@@ -67,20 +67,21 @@ COLLOCATION_TARGET = 1e-8
 #: Radius ratio (inner / outer) of the pipe workloads W5 and W6.
 PIPE_ETA = 0.5
 #: Rounds of the interleaved timing of the target workloads (W2-W6 at rtol 1e-12): each
-#: round calls every one once, and each reports its median over the rounds (at least
+#: round times every one once, and each reports its median over the rounds (at least
 #: ``repeats``). The machine's speed drifts by up to 2x over minutes; timed one after
 #: another, two workloads could fall in different phases and their ratio mislead.
 TARGET_ROUNDS = 9
 
 
 def interleaved_medians(calls: dict, rounds: int) -> dict:
-    """name -> median wall time (s) over ``rounds`` rounds, each of which calls every
-    function of ``calls`` once, in order, after one untimed call of each."""
-    for fn in calls.values():
-        fn()
+    """name -> median wall time (s) over ``rounds`` rounds; in each, every function of
+    ``calls`` in order is called twice in a row and the second call timed (warm, as a
+    repeated call is: timed right after another workload, W2 took 4.8 ms where its
+    repeated calls took 3.4-3.6, as the other one's data had left the caches)."""
     times = {name: [] for name in calls}
     for _ in range(rounds):
         for name, fn in calls.items():
+            fn()
             t = time.perf_counter()
             fn()
             times[name].append(time.perf_counter() - t)
