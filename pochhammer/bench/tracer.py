@@ -336,8 +336,8 @@ def _print_table(result, stream):
               file=stream)
     s, c = result["summary"], result["cold"]
     rounds = next(rw["runs"] for rw in result["rows"] if rw.get("timing") == "interleaved")
-    print(f"W2-W6 at rtol=1e-12 timed interleaved: medians of {rounds} rounds, each calling every "
-          "one once", file=stream)
+    print(f"W2-W6 at rtol=1e-12 timed interleaved: medians of {rounds} rounds, each timing every "
+          "one once (after an untimed call)", file=stream)
     print(f"W2 (L(0,n)) at rtol=1e-12: {1e3 * s['w2_rtol1e12_warm_s']:.2f} ms warm (median), all roots "
           f"found: {s['w2_complete']}; {s['speedup_vs_plain_scipy']:.0f}x the plain SciPy scan "
           f"(complete: {s['plain_scipy_complete']}), {s['speedup_vs_fine_scan']:.0f}x the complete "
