@@ -226,7 +226,8 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="save the error-versus-time plot (none unless asked)")
     b.add_argument("--repeats", type=int, default=5,
                    help="timed runs per row, the median quoted (default %(default)s; the DEM "
-                        "study sweep, 20 ms, gets five times as many)")
+                        "study sweep, 20 ms, gets five times as many; the tracer's target rows, "
+                        "W2-W6 at rtol 1e-12, are timed in max(9, N) interleaved rounds)")
     b.add_argument("--quick", action="store_true", help="fewer rows and a cheaper reference (smoke test)")
     b.set_defaults(func=_cmd_bench)
     return parser
