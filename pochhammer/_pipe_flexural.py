@@ -220,14 +220,11 @@ def _scaled_mp(ctx, c, a, m):
     pair = jy_n if pos else ik_n
     g = 1 / (2 * s) if pos else -1 / (2 * s)  # d/dc = (d/ds) / (dc/ds)
     m = int(m)
-    at = {}
-    for rho in (a, ctx.mpf(1)):
-        z = s * rho
-        at[rho] = z, pair(ctx, m, z), pair(ctx, m - 1, z)
+    # both orders of both functions at each radius from one pair of series
+    at = [(rho, s * rho, pair(ctx, m, s * rho), pair(ctx, m - 1, s * rho)) for rho in (a, ctx.mpf(1))]
     vals, ders = [], []
     for j, sgn in ((0, 1), (1, -1)):  # (J, Y) or (I, K)
-        for rho in (a, ctx.mpf(1)):
-            z, now, below = at[rho]
+        for rho, z, now, below in at:
             F = now[j]
             if pos:
                 dF = below[j] - m * F / z

@@ -7,7 +7,8 @@ import json
 import pytest
 
 from pochhammer.bench import run_dem_benchmark, run_tracer_benchmark
-from pochhammer.bench.tracer import TARGET_ROUNDS, interleaved_medians
+from pochhammer.bench._common import interleaved_medians
+from pochhammer.bench.tracer import TARGET_ROUNDS
 
 
 @pytest.mark.slow

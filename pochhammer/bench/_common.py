@@ -18,6 +18,21 @@ def median_warm(fn, repeats: int):
     return statistics.median(times), out
 
 
+def interleaved_medians(calls: dict, rounds: int) -> dict:
+    """name -> median wall time (s) over ``rounds`` rounds; in each, every function of
+    ``calls`` in order is called twice in a row and the second call timed (warm, as a
+    repeated call is: timed right after another workload, W2 took 4.8 ms where its
+    repeated calls took 3.4-3.6, as the other one's data had left the caches)."""
+    times = {name: [] for name in calls}
+    for _ in range(rounds):
+        for name, fn in calls.items():
+            fn()
+            t = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t)
+    return {name: statistics.median(v) for name, v in times.items()}
+
+
 def loglog_axes(size=(6.5, 4.2)):
     """A new matplotlib ``Figure`` and its axes (no pyplot: no backend is chosen)."""
     from matplotlib.figure import Figure

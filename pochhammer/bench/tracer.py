@@ -31,11 +31,9 @@ from __future__ import annotations
 import math
 import os
 import platform
-import statistics
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 from scipy.optimize import brentq
@@ -45,10 +43,11 @@ from .._determinant import scaled_value
 from .._rod import speed_ratio_squared
 from .._tracer import _mp_polish, solve_roots
 from ..progress import Progress
-from ._common import check_output_paths, finish_loglog, loglog_axes, median_warm, write_outputs
+from ._common import (check_output_paths, finish_loglog, interleaved_medians, loglog_axes, median_warm,
+                      write_outputs)
 
 __all__ = ["run_tracer_benchmark", "plain_scipy_roots", "fine_scan_roots", "collocation_roots",
-           "interleaved_medians", "REFERENCE_DPS", "TOLERANCES"]
+           "REFERENCE_DPS", "TOLERANCES"]
 
 #: Digits of the mpmath reference every error is measured against.
 REFERENCE_DPS = 40
@@ -71,21 +70,6 @@ PIPE_ETA = 0.5
 #: ``repeats``). The machine's speed drifts by up to 2x over minutes; timed one after
 #: another, two workloads could fall in different phases and their ratio mislead.
 TARGET_ROUNDS = 9
-
-
-def interleaved_medians(calls: dict, rounds: int) -> dict:
-    """name -> median wall time (s) over ``rounds`` rounds; in each, every function of
-    ``calls`` in order is called twice in a row and the second call timed (warm, as a
-    repeated call is: timed right after another workload, W2 took 4.8 ms where its
-    repeated calls took 3.4-3.6, as the other one's data had left the caches)."""
-    times = {name: [] for name in calls}
-    for _ in range(rounds):
-        for name, fn in calls.items():
-            fn()
-            t = time.perf_counter()
-            fn()
-            times[name].append(time.perf_counter() - t)
-    return {name: statistics.median(v) for name, v in times.items()}
 
 
 def _workloads(quick: bool):
