@@ -653,19 +653,22 @@ def _lu(M):
     return M, sign
 
 
-def _lu_trace(LU, perm_rows):
-    """tr(M^-1 N) from M's LU factors (N's rows permuted as M's were)."""
+def _lu_trace(LU, perm_rows, inv_diag):
+    """tr(M^-1 N) from M's LU factors (N's rows permuted as M's were; ``inv_diag`` the
+    reciprocals of U's diagonal). Only the diagonal of U^-1 (L^-1 P N) is needed, so the
+    back-substitution of column j stops at row j: 146 multiplications for a 6x6 where
+    six full solves take 216."""
     n = len(LU)
     tr = 0
     for j in range(n):
         y = [perm_rows[i][j] for i in range(n)]
-        for i in range(n):  # L y = P N e_j (unit lower)
+        for i in range(1, n):  # L y = P N e_j (unit lower)
             for k in range(i):
                 y[i] -= LU[i][k] * y[k]
-        for i in range(n - 1, -1, -1):  # U z = y
+        for i in range(n - 1, j - 1, -1):  # rows j.. of U z = y
             for k in range(i + 1, n):
                 y[i] -= LU[i][k] * y[k]
-            y[i] /= LU[i][i]
+            y[i] *= inv_diag[i]
         tr += y[j]
     return tr
 
@@ -691,8 +694,9 @@ def mp_pipe_f_determinant(x, w, r, eta, m, ctx):
     order = [int(row[6]) for row in LU]
     LU = [row[:6] for row in LU]
     D = s * ctx.fprod(LU[i][i] for i in range(6))
-    tx = _lu_trace(LU, [Mx[i] for i in order])
-    tw = _lu_trace(LU, [Mw[i] for i in order])
+    inv_diag = [1 / LU[i][i] for i in range(6)]
+    tx = _lu_trace(LU, [Mx[i] for i in order], inv_diag)
+    tw = _lu_trace(LU, [Mw[i] for i in order], inv_diag)
     return sign * D, sign * D * tx, sign * D * tw
 
 
