@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["jy_n", "ik_n"]
+__all__ = ["jy_n", "ik_n", "jy_n1_n", "ik_n1_n"]
 
 #: Bits summed beyond the context's precision and the series' cancellation.
 GUARD_BITS = 20
@@ -36,14 +36,19 @@ SERIES_Z_MAX_Y = 300.0
 SERIES_Z_MAX_K = 80.0
 
 
-def _series(n: int, q_fixed: int, sign: int, wp: int):
+def _series(n: int, q_fixed: int, sign: int, wp: int, below: bool = False):
     """Fixed-point (scaled by 2^wp) sums S0 = sum_k s^k / (k! (n+k)!) and
-    S1 = sum_k (H_k + H_{n+k}) s^k / (k! (n+k)!), s = sign * z^2 / 4."""
+    S1 = sum_k (H_k + H_{n+k}) s^k / (k! (n+k)!), s = sign * z^2 / 4; with ``below``
+    also those of order n - 1, whose terms are (n + k) times order n's (so one loop
+    serves both): (S0, S1, S0', S1')."""
     one = 1 << wp
     term = one // math.factorial(n)
     s0 = term
     h_k, h_nk = 0, sum(one // j for j in range(1, n + 1))
     s1 = h_nk * term >> wp
+    if below:
+        b0 = term * n
+        b1 = (h_nk - one // n) * b0 >> wp
     k = 0
     while True:
         k += 1
@@ -51,11 +56,16 @@ def _series(n: int, q_fixed: int, sign: int, wp: int):
         if sign < 0:
             term = -term
         h_k += one // k
-        h_nk += one // (n + k)
+        inv = one // (n + k)
+        h_nk += inv
         s0 += term
         s1 += (h_k + h_nk) * term >> wp
-        if term == 0 or (k * (n + k) > (q_fixed >> wp) and abs(term) * (k + n + 2) < 2):
-            return s0, s1
+        if below:
+            tb = term * (n + k)
+            b0 += tb
+            b1 += (h_k + h_nk - inv) * tb >> wp
+        if term == 0 or (k * (n + k) > (q_fixed >> wp) and abs(term) * (k + n + 2) * (n + k if below else 1) < 2):
+            return (s0, s1, b0, b1) if below else (s0, s1)
 
 
 def _finite(n: int, q_fixed: int, sign: int, wp: int) -> int:
@@ -70,42 +80,52 @@ def _finite(n: int, q_fixed: int, sign: int, wp: int) -> int:
     return total
 
 
-def _pair(ctx, n: int, z, modified: bool):
+def _pair(ctx, n: int, z, modified: bool, below: bool = False):
+    """(first kind, second kind) of order n at z; with ``below`` ((order n - 1), (order
+    n)) from one series, n >= 1."""
     from mpmath.libmp import from_man_exp, to_fixed  # mpmath loads when first needed
 
-    if n < 0 or int(n) != n:
-        raise ValueError(f"n={n!r} must be an integer >= 0")
+    if n < (1 if below else 0) or int(n) != n:
+        raise ValueError(f"n={n!r} must be an integer >= {1 if below else 0}")
     z = ctx.convert(z)
     if not z > 0:
         raise ValueError(f"z={z} must be real and > 0")
     n = int(n)
     zf = float(z)
     if zf > (SERIES_Z_MAX_K if modified else SERIES_Z_MAX_Y):
-        if modified:
-            return ctx.besseli(n, z), ctx.besselk(n, z)
-        return ctx.besselj(n, z), ctx.bessely(n, z)
+        f1, f2 = (ctx.besseli, ctx.besselk) if modified else (ctx.besselj, ctx.bessely)
+        if below:
+            return (f1(n - 1, z), f2(n - 1, z)), (f1(n, z), f2(n, z))
+        return f1(n, z), f2(n, z)
     # the series start at 1 / n! (fixed point): log2(n!) bits for their relative precision
     wp = (ctx.prec + GUARD_BITS + int((2.9 if modified else 1.5) * zf)
           + int(math.lgamma(n + 1) / math.log(2.0)) + 1)
     with ctx.workprec(wp):
         h = z / 2
         q_fixed = to_fixed((h * h)._mpf_, wp)
-        # Y: the infinite series in -z^2/4; K: in +z^2/4. The finite sums the other way.
-        s0, s1 = _series(n, q_fixed, 1 if modified else -1, wp)
-        fin = _finite(n, q_fixed, -1 if modified else 1, wp)
-        S0 = ctx.make_mpf(from_man_exp(s0, -wp))
-        S1 = ctx.make_mpf(from_man_exp(s1, -wp))
-        F = ctx.make_mpf(from_man_exp(fin, -wp))
-        hn = h ** n
-        first = hn * S0  # J_n or I_n
-        psi_sum = S1 - 2 * ctx.euler * S0
         lg = ctx.ln(h)
-        if modified:
-            sgn = -1 if n % 2 else 1
-            second = F / (2 * hn) - sgn * lg * first + sgn * hn * psi_sum / 2
-        else:
-            second = (-F / hn + 2 * lg * first - hn * psi_sum) / ctx.pi
-    return +first, +second
+        # Y: the infinite series in -z^2/4; K: in +z^2/4. The finite sums the other way.
+        sums = _series(n, q_fixed, 1 if modified else -1, wp, below)
+        hn = h ** n
+        orders = [(n, sums[0], sums[1], hn)]
+        if below:
+            orders.insert(0, (n - 1, sums[2], sums[3], hn / h))
+        out = []
+        for order, s0, s1, hp in orders:
+            fin = _finite(order, q_fixed, -1 if modified else 1, wp)
+            S0 = ctx.make_mpf(from_man_exp(s0, -wp))
+            S1 = ctx.make_mpf(from_man_exp(s1, -wp))
+            F = ctx.make_mpf(from_man_exp(fin, -wp))
+            first = hp * S0  # J or I of this order
+            psi_sum = S1 - 2 * ctx.euler * S0
+            if modified:
+                sgn = -1 if order % 2 else 1
+                second = F / (2 * hp) - sgn * lg * first + sgn * hp * psi_sum / 2
+            else:
+                second = (-F / hp + 2 * lg * first - hp * psi_sum) / ctx.pi
+            out.append((first, second))
+    out = [(+f, +g) for f, g in out]  # rounded to the caller's precision
+    return (out[0], out[1]) if below else out[0]
 
 
 def jy_n(ctx, n: int, z):
@@ -118,3 +138,15 @@ def ik_n(ctx, n: int, z):
     """(I_n(z), K_n(z)) at the precision of the mpmath context ``ctx``; integer n >= 0,
     real z > 0."""
     return _pair(ctx, n, z, True)
+
+
+def jy_n1_n(ctx, n: int, z):
+    """((J_{n-1}(z), Y_{n-1}(z)), (J_n(z), Y_n(z))) from one series: integer n >= 1,
+    real z > 0 (about 1.3 times the cost of one order)."""
+    return _pair(ctx, n, z, False, True)
+
+
+def ik_n1_n(ctx, n: int, z):
+    """((I_{n-1}(z), K_{n-1}(z)), (I_n(z), K_n(z))) from one series: integer n >= 1,
+    real z > 0."""
+    return _pair(ctx, n, z, True, True)

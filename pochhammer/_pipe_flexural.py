@@ -66,7 +66,7 @@ import numpy as np
 from numba.extending import register_jitable
 
 from ._bessel_table import PIECE_WIDTH, _clenshaw, table_frame
-from ._mp_bessel import ik_n, jy_n
+from ._mp_bessel import ik_n1_n, jy_n1_n
 from ._pipe_longitudinal import _det4, _perm4
 
 __all__ = ["pipe_f_table", "pipe_f_det", "combine_pipe_f", "mp_pipe_f_determinant",
@@ -217,11 +217,14 @@ def _scaled_mp(ctx, c, a, m):
     the same 16 slots as the table's outer pieces (a positive scale apart)."""
     s = ctx.sqrt(abs(c))
     pos = c > 0
-    pair = jy_n if pos else ik_n
+    pairs = jy_n1_n if pos else ik_n1_n
     g = 1 / (2 * s) if pos else -1 / (2 * s)  # d/dc = (d/ds) / (dc/ds)
     m = int(m)
     # both orders of both functions at each radius from one pair of series
-    at = [(rho, s * rho, pair(ctx, m, s * rho), pair(ctx, m - 1, s * rho)) for rho in (a, ctx.mpf(1))]
+    at = []
+    for rho in (a, ctx.mpf(1)):
+        below, now = pairs(ctx, m, s * rho)
+        at.append((rho, s * rho, now, below))
     vals, ders = [], []
     for j, sgn in ((0, 1), (1, -1)):  # (J, Y) or (I, K)
         for rho, z, now, below in at:

@@ -50,7 +50,7 @@ import numpy as np
 from numba.extending import register_jitable
 
 from ._bessel_table import PIECE_WIDTH, _clenshaw, table_frame
-from ._mp_bessel import ik_n, jy_n
+from ._mp_bessel import ik_n1_n, jy_n1_n
 
 __all__ = ["SWITCH_TH", "pipe_table", "pipe_det", "mp_pipe_determinant", "pipe_cutoffs",
            "combine_pipe_l"]
@@ -128,9 +128,9 @@ def _fundamental_mp(ctx, c, a):
                             for j in range(4))
     s = ctx.sqrt(abs(c))
     sa = s * a
-    pair = jy_n if c > 0 else ik_n
-    (z0, w0), (z1, w1) = pair(ctx, 0, s), pair(ctx, 1, s)
-    (z0a, w0a), (z1a, w1a) = pair(ctx, 0, sa), pair(ctx, 1, sa)
+    pairs = jy_n1_n if c > 0 else ik_n1_n
+    (z0, w0), (z1, w1) = pairs(ctx, 1, s)
+    (z0a, w0a), (z1a, w1a) = pairs(ctx, 1, sa)
     vals, ds = _fundamental_terms(c > 0, s, a, z0, z1, w0, w1, z0a, z1a, w0a, w1a, ctx.pi)
     g = 1 / (2 * s) if c > 0 else -1 / (2 * s)  # d/dc = (d/ds) / (dc/ds), c = +-s^2
     return vals + tuple(d * g for d in ds)
@@ -350,8 +350,8 @@ def mp_pipe_determinant(x, w, r, eta, ctx, nu0=False):
     for c in (r * w * w - X, w * w - X):
         if c < 0 and ctx.sqrt(-c) >= s_switch:
             t = ctx.sqrt(-c)
-            (i0a, k0a), (i1a, k1a) = ik_n(ctx, 0, t * a), ik_n(ctx, 1, t * a)
-            (i0, k0), (i1, k1) = ik_n(ctx, 0, t), ik_n(ctx, 1, t)
+            (i0a, k0a), (i1a, k1a) = ik_n1_n(ctx, 1, t * a)
+            (i0, k0), (i1, k1) = ik_n1_n(ctx, 1, t)
             out += [1, t, (i0a, i1a, i0, i1, k0a, k1a, k0, k1)]
         else:
             out += [0, ctx.mpf(0), _fundamental_mp(ctx, c, a)]

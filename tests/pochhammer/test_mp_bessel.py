@@ -5,7 +5,7 @@ evaluated at 20 more digits."""
 import mpmath
 import pytest
 
-from pochhammer._mp_bessel import ik_n, jy_n
+from pochhammer._mp_bessel import ik_n, ik_n1_n, jy_n, jy_n1_n
 
 Z = [1e-8, 0.01, 0.3, 1.0, 2.404825557695773, 3.8317059702075125, 7.3, 13.0, 18.9, 33.0, 61.0, 79.0,
      150.0]  # K beyond 80 and Y beyond 300: mpmath's own
@@ -29,6 +29,25 @@ def test_series_equal_mpmaths_functions(dps, n):
             assert abs(In - rI) <= tol * rI and abs(K - rK) <= tol * rK, (n, z)
 
 
+@pytest.mark.parametrize("dps", [20, 35, 60])
+@pytest.mark.parametrize("n", [1, 2, 5, 11])
+def test_orders_n_minus_1_and_n_from_one_series_equal_mpmaths(dps, n):
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    tol = ctx.mpf(10) ** (3 - dps)
+    for z in Z + [300.5, 420.0]:  # beyond SERIES_Z_MAX_*: mpmath's own, both orders
+        z = ctx.mpf(z)
+        jy = jy_n1_n(ctx, n, z)
+        ik = ik_n1_n(ctx, n, z)
+        for order, (J, Y), (In, K) in zip((n - 1, n), jy, ik):
+            with ctx.workdps(dps + 20):
+                rJ, rY = ctx.besselj(order, z), ctx.bessely(order, z)
+                rI, rK = ctx.besseli(order, z), ctx.besselk(order, z)
+                modulus = ctx.hypot(rJ, rY)
+                assert abs(J - rJ) <= tol * modulus and abs(Y - rY) <= tol * modulus, (order, z)
+                assert abs(In - rI) <= tol * rI and abs(K - rK) <= tol * rK, (order, z)
+
+
 def test_the_context_precision_is_the_result_precision():
     """The result is rounded to the caller's precision and the context's is unchanged."""
     ctx = mpmath.MPContext()
@@ -45,3 +64,10 @@ def test_bad_input_is_refused(n, z, match):
     ctx = mpmath.MPContext()
     with pytest.raises(ValueError, match=match):
         jy_n(ctx, n, z)
+
+
+@pytest.mark.parametrize("n,z,match", [(0, 1.0, "n=0"), (2.5, 1.0, "n=2.5"), (1, -1.0, "z=-1")])
+def test_two_orders_refuse_bad_input(n, z, match):
+    ctx = mpmath.MPContext()
+    with pytest.raises(ValueError, match=match):
+        ik_n1_n(ctx, n, z)
