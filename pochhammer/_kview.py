@@ -18,9 +18,9 @@ import numpy as np
 from . import _kernels as K
 from ._rod import poisson_ratio_of
 from ._torsional import torsional_zeros
-from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NOISY_SHIFT_FACTOR, NU_ZERO_TOL, RTOL,
+from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NOISY_SHIFT_FACTOR, NU_ZERO_TOL, ONE_STEP_NOISE, RTOL,
                       TracerError, _f11_origin_root_w, _f11_start, _f11_start_value, _form, _mp_w, _thin_rescue, _trace,
-                      mp_determinant, noisy_dps, pipe_noise)
+                      mp_determinant, newton_curvature, noisy_dps, pipe_noise)
 
 __all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
 
@@ -100,8 +100,10 @@ def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
     relative error in w at fixed x) is worse than rtol: a F(1,n) root near the origin
     first on the 6x6 over w^4 (_f11_origin_root_w), a F(m,n) root of Gazis's 6x6 then
     by Newton in w on the wall's transfer matrix (_thin_rescue), else Newton in w
-    in mpmath with the digits the cancellation costs; flagged (C False) if that does not converge within
-    NOISY_SHIFT_FACTOR times the bound of the double root."""
+    in mpmath with the digits the cancellation costs, to a thousandth of rtol (one step
+    where the double root is resolved to ONE_STEP_NOISE and its curvature certifies
+    the step: _mp_polish's rule, in w); flagged (C False) if that does not converge
+    within NOISY_SHIFT_FACTOR times the bound of the double root."""
     q_, b_ = np.nonzero(np.isfinite(W) & ~apart & (x[:, None] > 0))
     noise = pipe_noise(x[q_], W[q_, b_], r, form, tab) * np.abs(S[q_, b_] * x[q_] / W[q_, b_])
     for q, b, nz in zip(q_[noise > rtol], b_[noise > rtol], noise[noise > rtol]):
@@ -119,7 +121,9 @@ def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
                 W[q, b], S[q, b], R[q, b] = got
                 C[q, b] = apart[q, b] = True
                 continue
-        wm, sm, ok = _mp_w(float(x[q]), w0, r, noisy_dps(nz), order, eta=eta)
+        curv = newton_curvature(float(x[q]), w0, r, form, tab, in_w=True) if nz <= ONE_STEP_NOISE else None
+        wm, sm, ok = _mp_w(float(x[q]), w0, r, noisy_dps(nz), order, eta=eta, tol=1e-3 * rtol,
+                           curvature=curv)
         if ok and abs(wm - w0) <= shift * w0:
             W[q, b], S[q, b], R[q, b], C[q, b] = wm, sm, 0.0, True
             apart[q, b] = True
@@ -130,7 +134,8 @@ def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
 def _f11_near_origin(r, x, W, S, C, R, rtol, eta=0.0):
     """F(1,1) below the x where the double determinant is trusted: by Newton in w on the
     determinant with its factor in w divided out (_f11_origin_root_w) where that resolves
-    it to rtol, else in mpmath (to 1e-25, where the double residual would be noise).
+    it to rtol, else in mpmath (to a thousandth of rtol, where the double residual would
+    be noise).
     Returns the mask of x so solved."""
     low = (x > 0.0) & (x < _f11_start(r, eta)[0][-1])
     for q in np.flatnonzero(low):
@@ -140,7 +145,7 @@ def _f11_near_origin(r, x, W, S, C, R, rtol, eta=0.0):
             W[q, 0], S[q, 0], R[q, 0] = got
             C[q, 0] = True
             continue
-        W[q, 0], S[q, 0], C[q, 0] = _mp_w(float(x[q]), max(guess, 1e-300), r, 60, 1, eta=eta)
+        W[q, 0], S[q, 0], C[q, 0] = _mp_w(float(x[q]), max(guess, 1e-300), r, 60, 1, eta=eta, tol=1e-3 * rtol)
         R[q, 0] = 0.0
     return low
 

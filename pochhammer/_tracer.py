@@ -257,19 +257,26 @@ def _f11_noise(r: float, x: np.ndarray, w: np.ndarray, eta: float = 0.0,
 
 
 def _mp_w(x: float, w0: float, r: float, dps: int, order: int, maxiter: int = MAX_ITER,
-          eta: float = 0.0, tol: float = 1e-25):
+          eta: float = 0.0, tol: float = 1e-25, curvature: tuple | None = None):
     """Newton in w at fixed x at ``dps`` digits, until a step is below ``tol`` relative:
     (w, dw/dx, converged). dw/dx is that of the last iterate evaluated, within ``tol``
-    of w (off by about tol relative, not worth another evaluation)."""
+    of w (off by about tol relative, not worth another evaluation). ``curvature``:
+    (kappa, slope rate) of :func:`newton_curvature` in w at w0; with it the first step
+    alone is accepted by :func:`_mp_polish`'s rule (in w), and dw/dx is carried to the
+    new w by the slope rate."""
     ctx = _mp_context(dps)
     xm, wm, rm = ctx.mpf(x), ctx.mpf(w0), ctx.mpf(r)
     tol = ctx.mpf(tol)
-    for _ in range(maxiter):
+    for it in range(maxiter):
         D, Dx, Dw = mp_determinant(xm, wm, rm, ctx, order, eta)
         step = D / Dw
         wm -= step
         if abs(step) <= tol * abs(wm):
             return float(wm), float(-Dx / Dw), wm > 0
+        if it == 0 and curvature is not None:
+            st = float(step)
+            if ONE_STEP_SAFETY * curvature[0] * st * st <= float(tol) * abs(float(wm)):
+                return float(wm), float(-Dx / Dw) - curvature[1] * st, wm > 0
     return float(wm), math.nan, False
 
 
@@ -613,19 +620,21 @@ CURVATURE_STEP = 1e-4
 ONE_STEP_NOISE = 1e-9
 
 
-def newton_curvature(x: float, w: float, r: float, form: int, tab) -> tuple | None:
+def newton_curvature(x: float, w: float, r: float, form: int, tab, in_w: bool = False) -> tuple | None:
     """(|D_xx / (2 D_x)|, d(dw/dx)/dx) at the point (x, w) from central differences
     of the double-precision determinant's partials over ``CURVATURE_STEP * x`` (in
-    units of 1/x); None if a partial there is zero or not finite."""
+    units of 1/x); with ``in_w`` the same in w at fixed x, (|D_ww / (2 D_w)|,
+    d(dw/dx)/dw) over ``CURVATURE_STEP * w``. None if a partial there is zero or not
+    finite."""
     det = K.family(form).det3
-    h = CURVATURE_STEP * x
-    _, dx0, _ = det(x, w, r, form, tab)
-    _, dxp, dwp = det(x + h, w, r, form, tab)
-    _, dxm, dwm = det(x - h, w, r, form, tab)
-    vals = (dx0, dxp, dwp, dxm, dwm)
+    h = CURVATURE_STEP * (w if in_w else x)
+    dx0, dw0 = det(x, w, r, form, tab)[1:]
+    _, dxp, dwp = det(x, w + h, r, form, tab) if in_w else det(x + h, w, r, form, tab)
+    _, dxm, dwm = det(x, w - h, r, form, tab) if in_w else det(x - h, w, r, form, tab)
+    vals = (dx0, dw0, dxp, dwp, dxm, dwm)
     if not all(math.isfinite(v) and v != 0.0 for v in vals):
         return None
-    kappa = abs(dxp - dxm) / (4.0 * h * abs(dx0))
+    kappa = (abs(dwp - dwm) / abs(dw0) if in_w else abs(dxp - dxm) / abs(dx0)) / (4.0 * h)
     return kappa, (-dxp / dwp + dxm / dwm) / (2.0 * h)
 
 

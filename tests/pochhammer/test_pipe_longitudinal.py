@@ -200,3 +200,45 @@ def test_a_thin_wall_root_frequencies_at_cannot_resolve_in_double_is_polished_in
         f1 = c.branch(1).frequency[0]
         w = 2 * math.pi * f1 * p.outer_radius / p.c_s
         assert abs(mp_root_near(3.0, w, p.speed_ratio_squared, 0.95) - 3.0) <= tol * 3.0
+
+
+def test_frequencies_at_takes_one_mpmath_step_where_quadratic_convergence_certifies_it(monkeypatch):
+    """nu 0.3, eta 0.9 at k b 2.4-2.9: L(0,n) roots in w that the double determinant
+    resolves only to 1e-12-1e-11, above rtol 1e-12. One Newton step in w in mpmath from
+    the double root, certified by its quadratic convergence, gives the oracle's 40-digit
+    root to 1e-14 and the slope dw/dx of its curve to 2e-14 (by central differences of
+    the oracle at 60 digits), on one mpmath evaluation per root."""
+    import pochhammer._kview as kview
+    import pochhammer._tracer as tracer
+
+    polished, evaluations = [], []
+    real_w, real_det = kview._mp_w, tracer.mp_determinant
+
+    def mp_w(*a, **k):
+        before = len(evaluations)
+        out = real_w(*a, **k)
+        polished.append((a, len(evaluations) - before))
+        return out
+
+    monkeypatch.setattr(kview, "_mp_w", mp_w)
+    monkeypatch.setattr(tracer, "mp_determinant", lambda *a, **k: evaluations.append(a) or real_det(*a, **k))
+    r, eta = r_of(0.3), 0.9
+    x = np.linspace(0.01, 40.0, 400)[24:30]
+    q, _, w, s, conv, _, _ = frequencies_dimensionless(r, x, 20.0, eta=eta)
+    assert conv.all()
+    assert len(polished) >= 6  # the bound still sends them to mpmath
+    assert [n for _, n in polished] == [1] * len(polished)
+    for a, _ in polished:
+        xi, w0 = float(a[0]), float(a[1])
+        i = int(np.argmin(np.abs(x[q] - xi) + np.abs(w - w0)))
+        with mpmath.workdps(40):
+            ref = float(mpmath.findroot(lambda v: mp_gazis_det(xi, v, r, eta, 40), mpmath.mpf(w[i]),
+                                        tol=mpmath.mpf(10) ** -30))
+        assert abs(ref - w[i]) <= 1e-14 * ref, (xi, w[i], ref)
+        with mpmath.workdps(60):
+            h = mpmath.mpf(10) ** -20
+            xr, wr = mpmath.mpf(xi), mpmath.mpf(ref)
+            dx = mp_gazis_det(xr + h, wr, r, eta, 60) - mp_gazis_det(xr - h, wr, r, eta, 60)
+            dw = mp_gazis_det(xr, wr + h, r, eta, 60) - mp_gazis_det(xr, wr - h, r, eta, 60)
+            ref_slope = float(-dx / dw)
+        assert abs(ref_slope - s[i]) <= 2e-14 * abs(ref_slope), (xi, s[i], ref_slope)
