@@ -318,17 +318,22 @@ def _pipe_torsional(x, w, eta, nodes, weights, rho0):
 
 def _pipe_fields(family, m, x, w, ratio, eta, nodes, weights, rho0):
     """excitation_dimensionless for a pipe's L(0,n) or F(1,n), from its mode shape
-    (:mod:`pochhammer._pipe_shapes`), with the power integral by Gauss-Legendre
-    quadrature across the wall, and the profile's traction residual."""
-    from ._pipe_shapes import _combine as pipe_combine
-    from ._pipe_shapes import _traction_residual
+    (:mod:`pochhammer._pipe_shapes`; F(1,1) near the origin in mpmath), with the power
+    integral by Gauss-Legendre quadrature across the wall, and the profile's traction
+    residual."""
+    from ._pipe_shapes import _at_root, _combine, _floats, _traction_residual
 
     rq, wq = section_quadrature(x, w, eta)
     n, nn = rq.size, len(nodes)
     r = np.concatenate([rq, np.asarray(nodes, dtype=float), [rho0, eta, 1.0]])
-    f, lam, rows = pipe_combine(m, x, w, ratio, eta, r)
-    load, power, U, V, W = integrals_of(f, family, m, x, lam, wq, np.asarray(weights), n, nn, 1)
-    return float(load), float(power), U, V, W, _traction_residual(_stresses(f, m, x, lam), rows)
+
+    def inner(m, x, w, ratio, eta, rr):
+        f, lam, rows = _combine(m, x, w, ratio, eta, rr)
+        return (*integrals_of(f, family, m, x, lam, wq, np.asarray(weights), n, nn, 1),
+                _traction_residual(_stresses(f, m, x, lam), rows))
+
+    load, power, U, V, W, trac = _at_root(inner, m, x, w, ratio, eta, r)
+    return float(load), float(power), _floats(U), _floats(V), _floats(W), float(trac)
 
 
 def _check_load_family(family, order):

@@ -19,7 +19,10 @@ The coefficients are the null vector (SVD, columns normalised) of the traction m
 root; the profile is normalised as the solid rod's (the largest of |U|, |V|, |W| is 1
 and positive). Where the tracer follows a pipe's F(m,n) on the wall's transfer matrix
 (thin walls), the profile is the state that matrix carries across the wall instead
-(:func:`pochhammer._pipe_thin.thin_fields`).
+(:func:`pochhammer._pipe_thin.thin_fields`). F(1,1) near the origin, where every field
+tends to one rigid motion and the double profile loses digits (c_e up to 1e-7 off c_g),
+is computed in mpmath on the unscaled pairs, on its root re-polished there
+(:func:`_at_root`).
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ import math
 
 import numpy as np
 
-from ._shapes import _stresses, energy_ratio, section_quadrature
+from ._shapes import _stresses, energy_ratio, null_vector, section_quadrature
 
 __all__ = ["pipe_mode_shape_dimensionless", "pipe_energy_velocity_dimensionless"]
 
@@ -37,6 +40,12 @@ DIVIDED_BELOW = 1.0
 #: |c| below which a field's argument is taken as +-TINY_C (the pairs' limits at c = 0
 #: are r^(+-m) and, for m = 0, 1 and ln r; the fields are continuous there).
 TINY_C = 1e-10
+#: Decimal digits of a pipe's F(1,1) profile near the origin (below the k b where the
+#: tracer trusts the double 6x6, _tracer._f11_start) computed in mpmath: PIPE_SHAPE_DPS
+#: plus F11_PIPE_DIGITS_PER_DECADE * log10(1 / k b), the digits the 6x6 loses there
+#: (measured at k b 0.003-0.06: the stresses then agree with those at twice as many
+#: extra digits to 1e-35; with none, to 2e-13 at k b = 0.003).
+PIPE_SHAPE_DPS = 30
 
 
 def _pair(m: int, c: float, eta: float, r: np.ndarray):
@@ -68,6 +77,29 @@ def _pair(m: int, c: float, eta: float, r: np.ndarray):
     return out
 
 
+def _pair_mp(m: int, c, r):
+    """:func:`_pair` in mpmath (r an object array of mpf; the working precision is
+    mpmath's global one): the unscaled (J_m, Y_m) or (I_m, K_m), whose scale the null
+    vector absorbs."""
+    import mpmath
+
+    from ._mp_bessel import ik_n1_n, jy_n1_n
+
+    ctx = mpmath.mp
+    if abs(c) < TINY_C:
+        c = ctx.mpf(TINY_C) if c >= 0 else -ctx.mpf(TINY_C)
+    s = ctx.sqrt(abs(c))
+    pairs = [(jy_n1_n if c > 0 else ik_n1_n)(ctx, m, s * rho) for rho in r]
+    out = []
+    for j in (0, 1):
+        below = np.array([p[0][j] for p in pairs], dtype=object)
+        F = np.array([p[1][j] for p in pairs], dtype=object)
+        z = s * r
+        Fp = s * ((-below if (c < 0 and j == 1) else below) - m * F / z)  # K' = -K_{m-1} - m K / z
+        out.append((F, Fp, -Fp / r - (c - m * m / (r * r)) * F))
+    return out
+
+
 def _fields(kind: str, m: int, x: float, B: float, F, r):
     """(U, V, W, U', V', W', (U + mV)/r, (V + mU)/r, m W / r) of one field."""
     F0, F1, F2 = F
@@ -90,8 +122,10 @@ def _columns(m: int, x: float, w: float, ratio: float, eta: float, r: np.ndarray
     """The fields (each a list of nine arrays over r) that span the mode."""
     A = ratio * w * w - x * x
     B = w * w - x * x
-    pa = _pair(m, A, eta, r)
-    pb = _pair(m, B, eta, r)
+    if r.dtype == object:
+        pa, pb = _pair_mp(m, A, r), _pair_mp(m, B, r)
+    else:
+        pa, pb = _pair(m, A, eta, r), _pair(m, B, eta, r)
     cols = [_fields("P", m, x, B, pa[0], r), _fields("P", m, x, B, pa[1], r)]
     sv = [_fields("SV", m, x, B, pb[0], r), _fields("SV", m, x, B, pb[1], r)]
     if m == 0:
@@ -113,17 +147,14 @@ def _combine(m, x, w, ratio, eta, r):
 
     lam = 1.0 / ratio - 2.0
     rows = ("rr", "rz") if m == 0 else ("rr", "rt", "rz")
-    if m >= 1 and _thin_wall(ratio, m, eta):
+    if m >= 1 and r.dtype != object and _thin_wall(ratio, m, eta):  # (mpmath: never thin, _needs_mp)
         from ._pipe_thin import thin_fields
 
         return thin_fields(m, x, w, ratio, eta, r), lam, rows
     cols = _columns(m, x, w, ratio, eta, r)
     st = [_stresses(f, m, x, lam) for f in cols]
-    M = np.array([[s[row][k] for s in st] for k in (-2, -1) for row in rows], dtype=float)
-    norm = np.linalg.norm(M, axis=0)
-    norm[norm == 0] = 1.0
-    _, _, vt = np.linalg.svd(M / norm)
-    coef = vt[-1] / norm
+    M = [[s[row][k] for s in st] for k in (-2, -1) for row in rows]
+    coef = null_vector(M, r.dtype == object)
     return [sum(c * f[i] for c, f in zip(coef, cols)) for i in range(9)], lam, rows
 
 
@@ -135,11 +166,49 @@ def _traction_residual(st, rows):
     return float(trac / smax) if smax else 0.0
 
 
+def _needs_mp(m: int, x: float, ratio: float, eta: float) -> bool:
+    """F(1,1) of Gazis's 6x6 below the k b where the tracer trusts it in double precision
+    (_tracer._f11_start)."""
+    if m != 1:
+        return False
+    from ._tracer import _f11_start, _thin_wall
+
+    return not _thin_wall(ratio, 1, eta) and x < _f11_start(ratio, eta)[0][-1]
+
+
+def _at_root(inner, m, x, w, ratio, eta, r):
+    """``inner(m, x, w, ratio, eta, r)`` in double precision or, for F(1,1) near the origin
+    (:func:`_needs_mp`), in mpmath at PIPE_SHAPE_DPS + 12 log10(1 / x) digits on the root
+    re-polished in x there (the profile is as sensitive to how exactly (x, w) is a root
+    as its null vector is ill-conditioned); ``inner`` then gets and returns mpmath
+    numbers."""
+    if not _needs_mp(m, x, ratio, eta):
+        return inner(m, x, w, ratio, eta, r)
+    import mpmath
+
+    from ._shapes import _exact
+    from ._tracer import F11_PIPE_DIGITS_PER_DECADE
+
+    dps = PIPE_SHAPE_DPS + int(F11_PIPE_DIGITS_PER_DECADE * max(0.0, math.log10(1.0 / x)))
+    with mpmath.workdps(dps):
+        xm, wm, rm, _, rr = _exact(m, x, w, ratio, r, eta)
+        return inner(m, xm, wm, rm, mpmath.mpf(eta), rr)
+
+
+def _floats(a):
+    return np.array([float(v) for v in a]) if a.dtype == object else a
+
+
 def pipe_mode_shape_dimensionless(m: int, x: float, w: float, ratio: float, eta: float, r):
     """(U, V, W), the six stresses and the surface traction residual (the largest
     traction on either surface over the largest stress) of a pipe's L(0,n) (m = 0) or
     F(m,n) at the root (x, w), on radii r (outer radii)."""
     rr = np.concatenate([np.asarray(r, dtype=float), [eta, 1.0]])
+    (U, V, W), st, trac = _at_root(_shape, m, x, w, ratio, eta, rr)
+    return [_floats(U), _floats(V), _floats(W)], {k: _floats(v) for k, v in st.items()}, float(trac)
+
+
+def _shape(m, x, w, ratio, eta, rr):
     f, lam, rows = _combine(m, x, w, ratio, eta, rr)
     st = _stresses(f, m, x, lam)
     U, V, W = f[0][:-2], f[1][:-2], f[2][:-2]
@@ -154,6 +223,11 @@ def pipe_energy_velocity_dimensionless(m: int, x: float, w: float, ratio: float,
     """c_e / c_s = P / (T + V) of a pipe's L(0,n) or F(m,n) by Gauss-Legendre quadrature
     over the wall, T / V, and the profile's traction residual (as for the mode shape)."""
     r, wt = section_quadrature(x, w, eta, points)
-    f, lam, rows = _combine(m, x, w, ratio, eta, np.concatenate([r, [eta, 1.0]]))
-    ce, tv = energy_ratio([v[:-2] for v in f], m, x, w, lam, wt)
-    return float(ce), float(tv), _traction_residual(_stresses(f, m, x, lam), rows)
+
+    def inner(m, x, w, ratio, eta, rr):
+        f, lam, rows = _combine(m, x, w, ratio, eta, rr)
+        ce, tv = energy_ratio([v[:-2] for v in f], m, x, w, lam, wt)
+        return ce, tv, _traction_residual(_stresses(f, m, x, lam), rows)
+
+    ce, tv, trac = _at_root(inner, m, x, w, ratio, eta, np.concatenate([r, [eta, 1.0]]))
+    return float(ce), float(tv), float(trac)

@@ -33,9 +33,10 @@ def spell_label(family: str, order: int, n) -> str:
     return f"{_LETTER[family]}({order},{n})"
 
 
-#: A pipe's L(0,n) or F(m,n) mode shape (double precision) is refused when its surface
-#: traction exceeds this fraction of its largest stress (measured: 1e-16 to 1e-13, and
-#: 5e-11 for F(1,1) at omega b / c_s = 0.001, where its fields tend to one rigid motion).
+#: A pipe's L(0,n) or F(m,n) mode shape is refused when its surface traction exceeds
+#: this fraction of its largest stress (measured in double precision: 1e-16 to 1e-13;
+#: F(1,1) near the origin, where its fields tend to one rigid motion, is computed in
+#: mpmath, :mod:`pochhammer._pipe_shapes`).
 PIPE_SHAPE_TRACTION_TOL = 1e-8
 
 
@@ -116,7 +117,7 @@ class ModeSet:
         (see :mod:`pochhammer._shapes` for the fields and the normalisation; a pipe's
         L(0,n) and F(m,n): :mod:`pochhammer._pipe_shapes`, Gazis's fields on scaled Bessel
         pairs, or for a thin wall the state carried across it by the transfer matrix, in
-        double precision, refused if its surface traction exceeds
+        double precision (F(1,1) near the origin in mpmath), refused if its surface traction exceeds
         PIPE_SHAPE_TRACTION_TOL of its largest stress); a pipe's T(0,n) in closed form,
         u_theta = Y2(beta a) J1(beta r) - J2(beta a) Y1(beta r), or r for T(0,1).
         """

@@ -155,17 +155,18 @@ _ROW = ("rr", "rt", "rz")
 SHAPE_DPS = 30
 
 
-def _exact(m, x, w, ratio, r):
+def _exact(m, x, w, ratio, r, eta=0.0):
     """(x, w, ratio, lam, r) in mpmath for the exact path: x re-polished at the current
     digits (near the origin the shape is sensitive to how exactly (x, w) is a root: its
-    null vector is ill-conditioned there). Call inside ``mpmath.workdps(dps)``."""
+    null vector is ill-conditioned there); ``eta``: a pipe's radius ratio. Call inside
+    ``mpmath.workdps(dps)``."""
     import mpmath
 
     from ._tracer import mp_determinant
 
     xm, wm, rm = (mpmath.mpf(v) for v in (x, w, ratio))
     for _ in range(30):
-        D, Dx, _ = mp_determinant(xm, wm, rm, mpmath.mp, m)
+        D, Dx, _ = mp_determinant(xm, wm, rm, mpmath.mp, m, eta)
         step = D / Dx
         xm -= step
         if abs(step) < mpmath.mpf(10) ** (10 - mpmath.mp.dps) * xm:
@@ -200,6 +201,15 @@ def _combine(family, m, x, w, lam, r, ratio):
         s = _stresses(_field(k, m, x, c[k], one, scale[k]), m, x, lam)
         for i, row in enumerate(rows):
             M[i][j] = s[_ROW[row]][0]
+    coef = null_vector(M, mp)
+    fields = [_field(k, m, x, c[k], r, scale[k]) for k in kinds]
+    return [sum(c * f[i] for c, f in zip(coef, fields)) for i in range(9)]
+
+
+def null_vector(M, mp: bool):
+    """Coefficients of the null vector of the traction matrix M (a list of rows): the
+    right singular vector of its smallest singular value, with M's columns normalised
+    first (the fields' scales differ by orders of magnitude); in mpmath if ``mp``."""
     if mp:
         import mpmath
 
@@ -209,15 +219,12 @@ def _combine(family, m, x, w, lam, r, ratio):
             for i in range(Mm.rows):
                 Mm[i, j] /= norm[j]
         _, _, vt = mpmath.svd_r(Mm)
-        coef = [vt[vt.rows - 1, j] / norm[j] for j in range(Mm.cols)]
-    else:
-        M = np.array(M, dtype=float)
-        norm = np.linalg.norm(M, axis=0)
-        norm[norm == 0] = 1.0
-        _, _, vt = np.linalg.svd(M / norm)
-        coef = vt[-1] / norm
-    fields = [_field(k, m, x, c[k], r, scale[k]) for k in kinds]
-    return [sum(c * f[i] for c, f in zip(coef, fields)) for i in range(9)]
+        return [vt[vt.rows - 1, j] / norm[j] for j in range(Mm.cols)]
+    M = np.array(M, dtype=float)
+    norm = np.linalg.norm(M, axis=0)
+    norm[norm == 0] = 1.0
+    _, _, vt = np.linalg.svd(M / norm)
+    return vt[-1] / norm
 
 
 def _needs_mp(family, m, x, ratio):

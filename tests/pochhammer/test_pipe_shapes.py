@@ -63,6 +63,17 @@ def test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu
         assert abs(tv - 1.0) <= 1e-10, (x, tv)
 
 
+#: F(1,1) near the origin, where every field of Gazis's 6x6 tends to one rigid motion
+#: and the double-precision profile loses digits (c_e was 1e-9 to 1e-7 off c_g here).
+LOW_CASES = [(0.3, 0.5, 1, 6e-4), (-0.5, 0.5, 1, 3.7e-4), (0.45, 0.9, 1, 2e-3), (0.3, 0.2, 1, 6e-5),
+             (-0.5, 0.5, 1, 0.012), (0.3, 0.8, 1, 2e-4)]
+
+
+@pytest.mark.parametrize("nu,eta,m,w", LOW_CASES)
+def test_f11_near_the_origin_is_free_obeys_navier_and_carries_energy_at_c_g(nu, eta, m, w):
+    test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu, eta, m, w)
+
+
 #: Walls whose F(m,n) the tracer follows on the transfer matrix (thin, and an auxetic pipe
 #: whose 6x6 cannot resolve F(1,1)): their profiles come from it too. Gazis's fields gave
 #: c_e 2.9e-9 off c_g for F(2,1) at eta = 0.99, w = 0.04 (2 kHz for b = 10 mm).

@@ -302,3 +302,22 @@ def test_a_lateral_force_excites_f11_as_it_does_an_euler_bernoulli_beam():
     assert list(got) == ["F(1,1)"]
     beam = om / (4 * ROD.youngs_modulus * inertia * k ** 3)
     assert abs(abs(got["F(1,1)"]) / beam - 1) <= 5e-3
+
+
+@pytest.mark.parametrize("kb", [0.02, 0.005])
+@pytest.mark.parametrize("eta", [0.3, 0.7])
+def test_a_lateral_force_excites_a_pipes_f11_as_it_does_an_euler_bernoulli_beam(eta, kb):
+    """The same for a pipe, with A = pi (b^2 - a^2) and I = pi (b^4 - a^4) / 4, at k b
+    where F(1,1)'s double-precision profile is not trusted (computed in mpmath; at
+    k b = 0.005 the double one left a traction of 1e-7 and was refused). The corrections,
+    of order 4 (k b / 2)^2 (1 + E / kappa G) with kappa about 0.5, are below 12.5 (k b)^2."""
+    b = ROD.radius
+    pipe = ph.Pipe(eta * b, b, ROD.density, ROD.youngs_modulus, ROD.poisson_ratio)
+    A, inertia = math.pi * b * b * (1 - eta ** 2), math.pi * b ** 4 * (1 - eta ** 4) / 4
+    k = kb / b
+    om = k * k * math.sqrt(ROD.youngs_modulus * inertia / (ROD.density * A))
+    ex = ph.excitation(pipe, [om / (2 * math.pi)], family="flexural", order=1, end=False)
+    got = {lab: -1j * om * ex.displacement[i, 0] for i, lab in enumerate(ex.label)}
+    assert list(got) == ["F(1,1)"]
+    beam = om / (4 * ROD.youngs_modulus * inertia * k ** 3)
+    assert abs(abs(got["F(1,1)"]) / beam - 1) <= 12.5 * kb * kb
