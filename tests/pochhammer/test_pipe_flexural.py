@@ -266,18 +266,9 @@ def test_roots_just_short_of_rtol_take_one_mpmath_step(monkeypatch):
     carried from the double root to the polished one: left where it was evaluated, it
     is off by up to 2e-13 here.)"""
     import pochhammer._tracer as tracer
+    from spies import count_mp_evaluations
 
-    polished, evaluations = [], []
-    real_polish, real_det = tracer._mp_polish, tracer.mp_determinant
-
-    def polish(*a, **k):
-        before = len(evaluations)
-        out = real_polish(*a, **k)
-        polished.append((a, len(evaluations) - before))
-        return out
-
-    monkeypatch.setattr(tracer, "_mp_polish", polish)
-    monkeypatch.setattr(tracer, "mp_determinant", lambda *a, **k: evaluations.append(a) or real_det(*a, **k))
+    polished = count_mp_evaluations(monkeypatch, tracer, "_mp_polish")
     r, eta = r_of(0.3), 0.5
     w = np.linspace(0.01, 20.0, 1000)[[373, 945, 946, 952]]
     roots = solve_roots(r, w, order=1, eta=eta)

@@ -209,19 +209,9 @@ def test_frequencies_at_takes_one_mpmath_step_where_quadratic_convergence_certif
     root to 1e-14 and the slope dw/dx of its curve to 2e-14 (by central differences of
     the oracle at 60 digits), on one mpmath evaluation per root."""
     import pochhammer._kview as kview
-    import pochhammer._tracer as tracer
+    from spies import count_mp_evaluations
 
-    polished, evaluations = [], []
-    real_w, real_det = kview._mp_w, tracer.mp_determinant
-
-    def mp_w(*a, **k):
-        before = len(evaluations)
-        out = real_w(*a, **k)
-        polished.append((a, len(evaluations) - before))
-        return out
-
-    monkeypatch.setattr(kview, "_mp_w", mp_w)
-    monkeypatch.setattr(tracer, "mp_determinant", lambda *a, **k: evaluations.append(a) or real_det(*a, **k))
+    polished = count_mp_evaluations(monkeypatch, kview, "_mp_w")
     r, eta = r_of(0.3), 0.9
     x = np.linspace(0.01, 40.0, 400)[24:30]
     q, _, w, s, conv, _, _ = frequencies_dimensionless(r, x, 20.0, eta=eta)
