@@ -232,3 +232,29 @@ def test_frequencies_at_takes_one_mpmath_step_where_quadratic_convergence_certif
             dw = mp_gazis_det(xr, wr + h, r, eta, 60) - mp_gazis_det(xr, wr - h, r, eta, 60)
             ref_slope = float(-dx / dw)
         assert abs(ref_slope - s[i]) <= 2e-14 * abs(ref_slope), (xi, s[i], ref_slope)
+
+
+def test_the_first_mpmath_step_alone_is_taken_only_when_the_curvature_certifies_it(monkeypatch):
+    """_mp_w's guard: with a curvature that forbids it (kappa 1e30) Newton goes on to a
+    second evaluation and lands where the unguarded iteration does; with kappa 0 it stops
+    after the first, and the slope is carried by the rate given."""
+    import pochhammer._tracer as tracer
+    from spies import count_mp_evaluations
+
+    calls = count_mp_evaluations(monkeypatch, tracer, "_mp_w")
+    r, eta, x = r_of(0.3), 0.9, float(np.linspace(0.01, 40.0, 400)[24])
+    q, _, w, _, _, _, _ = frequencies_dimensionless(r, np.array([x]), 20.0, eta=eta)
+    w0 = float(w[0]) * (1 + 3e-11)  # a double root a few units of its bound off
+    plain = tracer._mp_w(x, w0, r, 35, 0, eta=eta, tol=1e-15)
+    forbid = tracer._mp_w(x, w0, r, 35, 0, eta=eta, tol=1e-15, curvature=(1e30, 0.0))
+    allow = tracer._mp_w(x, w0, r, 35, 0, eta=eta, tol=1e-15, curvature=(0.0, 2000.0))
+    n_plain, n_forbid, n_allow = (n for _, n in calls[-3:])
+    assert n_forbid == n_plain >= 2 and n_allow == 1
+    assert forbid == plain
+    assert abs(allow[0] - plain[0]) <= 1e-15 * plain[0]
+    step = w0 - allow[0]
+    # the carried slope: the first iterate's, minus rate * step
+    first = tracer._mp_w(x, w0, r, 35, 0, eta=eta, tol=1e-15, curvature=(0.0, 0.0))
+    # (step, from the returned floats, is good to an ulp of w over 5e-11 of it)
+    assert abs(allow[1] - (first[1] - 2000.0 * step)) <= 1e-5 * abs(2000.0 * step)
+    assert abs(allow[1] - first[1]) >= 1e-8  # the carry is there to see
