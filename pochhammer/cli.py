@@ -113,13 +113,13 @@ def _rod(args):
 def _build_parser() -> argparse.ArgumentParser:
     from . import knak2022
 
-    parser = _Parser(prog="pochhammer", description="Guided elastic waves in rods.")
+    parser = _Parser(prog="pochhammer", description="Guided elastic waves in rods and pipes.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    c = sub.add_parser("curves", help="dispersion curves of a rod: L(0,n), T(0,n) or F(m,n)",
+    c = sub.add_parser("curves", help="dispersion curves of a rod or pipe: L(0,n), T(0,n) or F(m,n)",
                        description="Trace every branch of one mode family (longitudinal L(0,n), "
-                                   "torsional T(0,n) or flexural F(m,n)) at the given frequencies "
-                                   "and print a summary; write CSV, JSON and a plot on request.")
+                                   "torsional T(0,n) or flexural F(m,n)) of a rod, or of a pipe with "
+                                   "--inner-radius, at the given frequencies and print a summary; write CSV, JSON and a plot on request.")
     _add_rod_options(c, pipe=True)
     m = c.add_argument_group("modes")
     m.add_argument("--family", choices=("longitudinal", "torsional", "flexural"),
