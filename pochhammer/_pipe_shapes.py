@@ -21,8 +21,9 @@ and positive). Where the tracer follows a pipe's F(m,n) on the wall's transfer m
 (thin walls), the profile is the state that matrix carries across the wall instead
 (:func:`pochhammer._pipe_thin.thin_fields`). F(1,1) near the origin, where every field
 tends to one rigid motion and the double profile loses digits (c_e up to 1e-7 off c_g),
-is computed in mpmath on the unscaled pairs, on its root re-polished there
-(:func:`_at_root`).
+and any profile whose double traction residual exceeds PIPE_SHAPE_MP_ABOVE (L(0,1) at
+the lowest frequencies), are computed in mpmath on the unscaled pairs, on the root
+re-polished there (:func:`_at_root`).
 """
 
 from __future__ import annotations
@@ -46,6 +47,11 @@ TINY_C = 1e-10
 #: (measured at k b 0.003-0.06: the stresses then agree with those at twice as many
 #: extra digits to 1e-35; with none, to 2e-13 at k b = 0.003).
 PIPE_SHAPE_DPS = 30
+#: A profile computed in double precision whose surface traction exceeds this fraction of
+#: its largest stress is computed again in mpmath (:func:`_at_root`; measured in double:
+#: 1e-16 to 1e-13 but for L(0,1) at omega b / c_s below about 1e-4, where its Bessel
+#: arguments fall below TINY_C).
+PIPE_SHAPE_MP_ABOVE = 1e-12
 
 
 def _pair(m: int, c: float, eta: float, r: np.ndarray):
@@ -80,20 +86,25 @@ def _pair(m: int, c: float, eta: float, r: np.ndarray):
 def _pair_mp(m: int, c, r):
     """:func:`_pair` in mpmath (r an object array of mpf; the working precision is
     mpmath's global one): the unscaled (J_m, Y_m) or (I_m, K_m), whose scale the null
-    vector absorbs."""
+    vector absorbs. (No overflow to guard against: c = 0 exactly alone is moved, by
+    10^-dps.)"""
     import mpmath
 
     from ._mp_bessel import ik_n1_n, jy_n1_n
 
     ctx = mpmath.mp
-    if abs(c) < TINY_C:
-        c = ctx.mpf(TINY_C) if c >= 0 else -ctx.mpf(TINY_C)
+    if c == 0:
+        c = ctx.mpf(10) ** -ctx.dps
     s = ctx.sqrt(abs(c))
-    pairs = [(jy_n1_n if c > 0 else ik_n1_n)(ctx, m, s * rho) for rho in r]
+    pairs = [(jy_n1_n if c > 0 else ik_n1_n)(ctx, max(m, 1), s * rho) for rho in r]
     out = []
     for j in (0, 1):
-        below = np.array([p[0][j] for p in pairs], dtype=object)
-        F = np.array([p[1][j] for p in pairs], dtype=object)
+        if m == 0:  # order -1 from order 1: J_-1 = -J_1, Y_-1 = -Y_1, I_-1 = I_1, K_-1 = K_1
+            F = np.array([p[0][j] for p in pairs], dtype=object)
+            below = np.array([p[1][j] for p in pairs], dtype=object) * (1 if c < 0 else -1)
+        else:
+            below = np.array([p[0][j] for p in pairs], dtype=object)
+            F = np.array([p[1][j] for p in pairs], dtype=object)
         z = s * r
         Fp = s * ((-below if (c < 0 and j == 1) else below) - m * F / z)  # K' = -K_{m-1} - m K / z
         out.append((F, Fp, -Fp / r - (c - m * m / (r * r)) * F))
@@ -177,13 +188,16 @@ def _needs_mp(m: int, x: float, ratio: float, eta: float) -> bool:
 
 
 def _at_root(inner, m, x, w, ratio, eta, r):
-    """``inner(m, x, w, ratio, eta, r)`` in double precision or, for F(1,1) near the origin
-    (:func:`_needs_mp`), in mpmath at PIPE_SHAPE_DPS + 12 log10(1 / x) digits on the root
-    re-polished in x there (the profile is as sensitive to how exactly (x, w) is a root
-    as its null vector is ill-conditioned); ``inner`` then gets and returns mpmath
-    numbers."""
+    """``inner(m, x, w, ratio, eta, r)`` (whose last output is the traction residual) in
+    double precision or, for F(1,1) near the origin (:func:`_needs_mp`) and for any
+    profile whose double traction residual exceeds PIPE_SHAPE_MP_ABOVE, in mpmath at
+    PIPE_SHAPE_DPS + 12 log10(1 / x) digits on the root re-polished in x there (the
+    profile is as sensitive to how exactly (x, w) is a root as its null vector is
+    ill-conditioned); ``inner`` then gets and returns mpmath numbers."""
     if not _needs_mp(m, x, ratio, eta):
-        return inner(m, x, w, ratio, eta, r)
+        out = inner(m, x, w, ratio, eta, r)
+        if out[-1] <= PIPE_SHAPE_MP_ABOVE:
+            return out
     import mpmath
 
     from ._shapes import _exact

@@ -35,8 +35,9 @@ def spell_label(family: str, order: int, n) -> str:
 
 #: A pipe's L(0,n) or F(m,n) mode shape is refused when its surface traction exceeds
 #: this fraction of its largest stress (measured in double precision: 1e-16 to 1e-13;
-#: F(1,1) near the origin, where its fields tend to one rigid motion, is computed in
-#: mpmath, :mod:`pochhammer._pipe_shapes`).
+#: F(1,1) near the origin, where its fields tend to one rigid motion, and any profile
+#: whose double traction exceeds PIPE_SHAPE_MP_ABOVE are computed in mpmath,
+#: :mod:`pochhammer._pipe_shapes`, to 1e-30 or better).
 PIPE_SHAPE_TRACTION_TOL = 1e-8
 
 
@@ -48,8 +49,8 @@ def check_pipe_profile(label: str, frequency: float, trac: float) -> None:
 
         raise TracerError(f"the profile of {label} at {frequency:.6g} Hz leaves a surface traction of "
                           f"{trac:.2g} of its largest stress (above PIPE_SHAPE_TRACTION_TOL = "
-                          f"{PIPE_SHAPE_TRACTION_TOL:g}): the double-precision fields cannot resolve "
-                          "it (a root very near k = 0)")
+                          f"{PIPE_SHAPE_TRACTION_TOL:g}): its fields, in double precision and "
+                          "then in mpmath, do not resolve it")
 
 
 @dataclass(frozen=True)
@@ -117,7 +118,8 @@ class ModeSet:
         (see :mod:`pochhammer._shapes` for the fields and the normalisation; a pipe's
         L(0,n) and F(m,n): :mod:`pochhammer._pipe_shapes`, Gazis's fields on scaled Bessel
         pairs, or for a thin wall the state carried across it by the transfer matrix, in
-        double precision (F(1,1) near the origin in mpmath), refused if its surface traction exceeds
+        double precision (in mpmath for F(1,1) near the origin and wherever the double
+        profile leaves a traction above PIPE_SHAPE_MP_ABOVE), refused if its surface traction exceeds
         PIPE_SHAPE_TRACTION_TOL of its largest stress); a pipe's T(0,n) in closed form,
         u_theta = Y2(beta a) J1(beta r) - J2(beta a) Y1(beta r), or r for T(0,1).
         """

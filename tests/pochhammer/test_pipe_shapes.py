@@ -74,6 +74,27 @@ def test_f11_near_the_origin_is_free_obeys_navier_and_carries_energy_at_c_g(nu, 
     test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu, eta, m, w)
 
 
+#: L(0,1) at the lowest frequencies: the double profile left a surface traction of 1e-7
+#: to 4e-5 of its largest stress there (its Bessel arguments fall below TINY_C), and was
+#: refused; a profile whose double traction exceeds PIPE_SHAPE_MP_ABOVE is computed in
+#: mpmath instead.
+@pytest.mark.parametrize("nu,eta,w", [(0.3, 0.5, 1e-5), (-0.18, 0.49, 3e-5), (0.3, 0.1, 1e-5)])
+def test_l01_at_the_lowest_frequencies_is_free_carries_energy_at_c_g_and_contracts_as_love_says(nu, eta, w):
+    """Free on both surfaces, c_e = c_g, T = V, and Love's lateral contraction
+    u_r = -nu r du_z/dz (U = nu x r W here) to O(x^2). (The spectral Navier check of the
+    other cases cannot work here: W is 1 to 1e-10 across the wall, below what a
+    double-precision profile can show of its second derivative.)"""
+    ratio = r_of(nu)
+    roots = solve_roots(ratio, np.array([w]), eta=eta)
+    x, s = roots.x[0], roots.slope[0]
+    r = np.linspace(eta, 1.0, 9)
+    (U, _, W), _, trac = pipe_mode_shape_dimensionless(0, x, w, ratio, eta, r)
+    assert trac <= 1e-11, trac
+    assert np.max(np.abs(U - nu * x * r * W)) <= 1e-6 * abs(nu) * x
+    ce, tv, _ = pipe_energy_velocity_dimensionless(0, x, w, ratio, eta)
+    assert abs(ce - s) <= 1e-10 * s and abs(tv - 1.0) <= 1e-10, (ce, s, tv)
+
+
 #: Walls whose F(m,n) the tracer follows on the transfer matrix (thin, and an auxetic pipe
 #: whose 6x6 cannot resolve F(1,1)): their profiles come from it too. Gazis's fields gave
 #: c_e 2.9e-9 off c_g for F(2,1) at eta = 0.99, w = 0.04 (2 kHz for b = 10 mm).
