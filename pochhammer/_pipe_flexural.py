@@ -185,6 +185,12 @@ def _entire_mp(ctx, c, a, m):
 # The scaled Bessel pairs beyond the central piece (SciPy for the table, mpmath for the
 # polish).
 
+def _j_growth(s, m):
+    """(s^2 / (s^2 + m^2))^m: J_m(s rho) / M_m(s)'s growth as s^(2m) for s << m (M_m
+    Nicholson's modulus), tending to 1 beyond s = m."""
+    return (s * s / (s * s + m * m)) ** m
+
+
 def _scaled_scipy(c_sign, s, a, m):
     """(Z(a), Z'(a), Z(1), Z'(1), W(a), W'(a), W(1), W'(1)): the scaled pair at s > 0."""
     from scipy import special as sp
@@ -193,7 +199,12 @@ def _scaled_scipy(c_sign, s, a, m):
     if c_sign > 0:
         mod_b = np.hypot(sp.jv(m, s), sp.yv(m, s))
         mod_a = np.hypot(sp.jv(m, s * a), sp.yv(m, s * a))
-        for f, scale in ((sp.jv, mod_b), (sp.yv, mod_a)):
+        # J_m(s rho) / M_m(s) grows as s^(2m) below s = m: across a piece up to (4/2)^(2m)
+        # (1e6 for m = 10), and a Chebyshev fit is good to eps of its largest value (roots
+        # were off by up to 3e-11 where a field fell on the low end). Over _j_growth it is
+        # flat; a positive factor common to the function's slots (one column's) moves
+        # neither roots nor slopes.
+        for f, scale in ((sp.jv, mod_b * _j_growth(s, m)), (sp.yv, mod_a)):
             for rho in (a, 1.0):
                 z = s * rho
                 F = f(m, z)
@@ -277,7 +288,8 @@ def pipe_f_table(eta: float, m: int, s_max: float) -> np.ndarray:
     """The table of F(m,n) of a pipe for 0 <= sqrt(|c|) <= s_max: shape (2, 17, pieces,
     degree + 1). Piece 0 (|c| <= PIECE_WIDTH^2, kind 0): Pe, sigma_P at a and 1, Qe,
     sigma_Q at a and 1 as series in c; pieces i >= 1: the scaled (J_m, Y_m) pair (kind 0,
-    c > 0) or (I_m, K_m) pair (kind 1), values and r-derivatives at a and 1, in s. Slots
+    c > 0; J also over its growth :func:`_j_growth`) or (I_m, K_m) pair (kind 1), values
+    and r-derivatives at a and 1, in s. Slots
     8-15 hold the derivatives (in c on piece 0, in s elsewhere); slot 16 eta and m."""
     pieces = max(8, 1 << math.ceil(math.log2(max(s_max, 1.0) / PIECE_WIDTH + 1)))
     return _pipe_f_table(float(eta), int(m), pieces)

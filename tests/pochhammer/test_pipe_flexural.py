@@ -68,6 +68,22 @@ def test_roots_equal_the_mpmath_roots_of_gazis_determinant(nu, eta, m):
         assert abs(mp_root_near(m, x, w, r, eta) - x) <= 1e-11 * x, (x, w)
 
 
+@pytest.mark.parametrize("nu,eta,m,w", [(-0.0083, 0.4166, 5, 8.2071122), (0.3, 0.5, 10, 11.656641604010025),
+                                         (-0.5, 0.6, 6, 5.095238095238095), (0.45, 0.5, 10, 12.208020050125313),
+                                         (0.3, 0.5, 5, 10.5)])
+def test_roots_with_a_field_just_beyond_the_central_piece_meet_rtol(nu, eta, m, w):
+    """Every root at w where an F(m,1) or F(m,2) root has sqrt(A) or sqrt(B) in 2-2.3,
+    just beyond the entire pair's piece, where J_m(s rho) / M_m(s) grows as s^(2m)
+    across its Chebyshev piece: the oracle's 40-digit roots to 1e-12 (the default rtol).
+    (They were 4e-12 to 3e-11 off, and not flagged, when that piece was fitted as it
+    stands: a fit is good to eps of its largest value.)"""
+    r = r_of(nu)
+    roots = solve_roots(r, np.array([w]), order=m, eta=eta)
+    assert roots.converged.all()
+    for x in roots.x:
+        assert abs(mp_root_near(m, x, w, r, eta) - x) <= 1e-12 * x, x
+
+
 def test_the_resolution_bound_stays_above_the_actual_error():
     """The bound that decides which roots go to mpmath (pipe_f_root_noise, VALUE_ULPS)
     is at least 3x the actual error of the double root, thin walls included."""
