@@ -49,8 +49,8 @@ TINY_C = 1e-10
 PIPE_SHAPE_DPS = 30
 #: A profile computed in double precision whose surface traction exceeds this fraction of
 #: its largest stress is computed again in mpmath (:func:`_at_root`; measured in double:
-#: 1e-16 to 1e-13 but for L(0,1) at omega b / c_s below about 1e-4, where its Bessel
-#: arguments fall below TINY_C).
+#: 1e-16 to 1e-13 but for L(0,1) at omega b / c_s below about 3e-5, 1e-7 to 4e-5, where
+#: its Bessel arguments fall below TINY_C).
 PIPE_SHAPE_MP_ABOVE = 1e-12
 
 
