@@ -273,10 +273,8 @@ def _mp_w(x: float, w0: float, r: float, dps: int, order: int, maxiter: int = MA
         wm -= step
         if abs(step) <= tol * abs(wm):
             return float(wm), float(-Dx / Dw), wm > 0
-        if it == 0 and curvature is not None:
-            st = float(step)
-            if ONE_STEP_SAFETY * curvature[0] * st * st <= float(tol) * abs(float(wm)):
-                return float(wm), float(-Dx / Dw) - curvature[1] * st, wm > 0
+        if it == 0 and _one_step_enough(curvature, float(step), float(tol), float(wm)):
+            return float(wm), float(-Dx / Dw) - curvature[1] * float(step), wm > 0
     return float(wm), math.nan, False
 
 
@@ -638,6 +636,13 @@ def newton_curvature(x: float, w: float, r: float, form: int, tab, in_w: bool = 
     return kappa, (-dxp / dwp + dxm / dwm) / (2.0 * h)
 
 
+def _one_step_enough(curvature: tuple | None, step: float, tol: float, v: float) -> bool:
+    """The one-step rule of :func:`_mp_polish` and :func:`_mp_w`: Newton's first step
+    ``step`` to ``v`` alone is accepted when ONE_STEP_SAFETY * kappa * step^2 <= tol |v|,
+    kappa from :func:`newton_curvature` (None: never)."""
+    return curvature is not None and ONE_STEP_SAFETY * curvature[0] * step * step <= tol * abs(v)
+
+
 def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
                tol: float | None = None, order: int = 0, max_shift: float = MPMATH_MAX_SHIFT,
                eta: float = 0.0, curvature: tuple | None = None):
@@ -669,12 +674,10 @@ def _mp_polish(x: float, w: float, r: float, dps: int, maxiter: int = MAX_ITER,
         if abs(step) <= tol * abs(xm):
             ok = True
             break
-        if it == 0 and curvature is not None:
-            s = float(step)
-            if ONE_STEP_SAFETY * curvature[0] * s * s <= float(tol) * abs(float(xm)):
-                ok = True
-                slope_shift = -curvature[1] * s
-                break
+        if it == 0 and _one_step_enough(curvature, float(step), float(tol), float(xm)):
+            ok = True
+            slope_shift = -curvature[1] * float(step)
+            break
     if ok:
         den = abs(x_eval * Dx) + abs(wm * Dw)
     else:
