@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._results import check_pipe_profile
-from ._shapes import _at_root, _combine, _stresses, gauss01, section_quadrature
+from ._shapes import _at_root, _combine, _stresses, gauss01, section_quadrature, to_floats
 
 __all__ = ["LOADS", "load_rule", "excitation_dimensionless", "excitation", "Excitation"]
 
@@ -104,8 +104,7 @@ def excitation_dimensionless(family, m, x, w, ratio, nodes, weights, probe):
     out = _at_root(_integrals, family, m, x, w, ratio, r, wq, np.asarray(weights, dtype=float), n,
                    len(nodes))
     L, ip, U, V, W = out
-    f = lambda a: np.array([float(v) for v in a])  # noqa: E731  (mpmath numbers or floats)
-    return float(L), float(ip), f(U), f(V), f(W)
+    return float(L), float(ip), to_floats(U), to_floats(V), to_floats(W)
 
 
 def _integrals(family, m, x, w, ratio, lam, r, wq, weights, n, n_nodes):
@@ -321,7 +320,7 @@ def _pipe_fields(family, m, x, w, ratio, eta, nodes, weights, rho0):
     (:mod:`pochhammer._pipe_shapes`; F(1,1) near the origin in mpmath), with the power
     integral by Gauss-Legendre quadrature across the wall, and the profile's traction
     residual."""
-    from ._pipe_shapes import _at_root, _combine, _floats, _traction_residual
+    from ._pipe_shapes import _at_root, _combine, _traction_residual
 
     rq, wq = section_quadrature(x, w, eta)
     n, nn = rq.size, len(nodes)
@@ -333,7 +332,7 @@ def _pipe_fields(family, m, x, w, ratio, eta, nodes, weights, rho0):
                 _traction_residual(_stresses(f, m, x, lam), rows))
 
     load, power, U, V, W, trac = _at_root(inner, m, x, w, ratio, eta, r)
-    return float(load), float(power), _floats(U), _floats(V), _floats(W), float(trac)
+    return float(load), float(power), to_floats(U), to_floats(V), to_floats(W), float(trac)
 
 
 def _check_load_family(family, order):

@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from ._shapes import _stresses, energy_ratio, null_vector, section_quadrature
+from ._shapes import _stresses, energy_ratio, null_vector, section_quadrature, to_floats
 
 __all__ = ["pipe_mode_shape_dimensionless", "pipe_energy_velocity_dimensionless"]
 
@@ -209,17 +209,13 @@ def _at_root(inner, m, x, w, ratio, eta, r):
         return inner(m, xm, wm, rm, mpmath.mpf(eta), rr)
 
 
-def _floats(a):
-    return np.array([float(v) for v in a]) if a.dtype == object else a
-
-
 def pipe_mode_shape_dimensionless(m: int, x: float, w: float, ratio: float, eta: float, r):
     """(U, V, W), the six stresses and the surface traction residual (the largest
     traction on either surface over the largest stress) of a pipe's L(0,n) (m = 0) or
     F(m,n) at the root (x, w), on radii r (outer radii)."""
     rr = np.concatenate([np.asarray(r, dtype=float), [eta, 1.0]])
     (U, V, W), st, trac = _at_root(_shape, m, x, w, ratio, eta, rr)
-    return [_floats(U), _floats(V), _floats(W)], {k: _floats(v) for k, v in st.items()}, float(trac)
+    return [to_floats(U), to_floats(V), to_floats(W)], {k: to_floats(v) for k, v in st.items()}, float(trac)
 
 
 def _shape(m, x, w, ratio, eta, rr):

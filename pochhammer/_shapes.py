@@ -236,14 +236,19 @@ def _needs_mp(family, m, x, ratio):
     return x < _f11_start(ratio)[0][-1]
 
 
+def to_floats(a) -> np.ndarray:
+    """``a`` as a float array: the exact paths return object arrays of mpmath numbers."""
+    a = np.asarray(a)
+    return np.array([float(v) for v in a]) if a.dtype == object else a.astype(float, copy=False)
+
+
 def mode_shape_dimensionless(family, m, x, w, ratio, r):
     """(U, V, W) and the six stresses (shear modulus 1) at radii r (in rod radii),
     normalised so that the largest of |U|, |V|, |W| over r is 1 and positive, and the
     surface traction relative to the largest stress."""
     r = np.concatenate([np.asarray(r, dtype=float), [1.0]])
     (U, V, W), st, trac = _at_root(_shape, family, m, x, w, ratio, r)
-    f = lambda a: np.array([float(v) for v in a])  # noqa: E731  (mpmath numbers or floats)
-    return [f(U), f(V), f(W)], {k: f(v) for k, v in st.items()}, float(trac)
+    return [to_floats(U), to_floats(V), to_floats(W)], {k: to_floats(v) for k, v in st.items()}, float(trac)
 
 
 def _shape(family, m, x, w, ratio, lam, r):
