@@ -105,6 +105,13 @@ def operators(m: int, ratio: float, n: int, *, eta: float = 0.0, family: str = "
     return tuple(np.block([[b[i][j] for j in keep] for i in keep]) for b in blocks)
 
 
+#: An eigenvalue w^2 of :func:`frequencies` down to -ZERO_EIG_TOL times the largest one
+#: is a zero (the rigid motions at k = 0) rounded below it: the pencil is semi-definite, so
+#: it has no negative w^2, and its rounding is eps times the spectrum's scale (a thin
+#: wall's T(0,1) at k = 0 came out as -2e-8 at eta 0.95, -3e-7 at 0.99).
+ZERO_EIG_TOL = 1e-12
+
+
 def frequencies(m, ratio, x, w_max, n, *, eta=0.0, family="flexural", imag_tol=1e-6):
     """Every w in [0, w_max] at fixed real x (ascending): the finite real eigenvalues."""
     A0, A1, A2, M = operators(m, ratio, n, eta=eta, family=family)
@@ -112,7 +119,7 @@ def frequencies(m, ratio, x, w_max, n, *, eta=0.0, family="flexural", imag_tol=1
     ev = linalg.eigvals(-A, M)
     ev = ev[np.isfinite(ev)]
     ev = ev[np.abs(ev.imag) <= imag_tol * np.maximum(1.0, np.abs(ev.real))].real
-    ev = ev[ev >= -1e-8]
+    ev = ev[ev >= -ZERO_EIG_TOL * max(1.0, float(np.abs(ev).max(initial=0.0)))]
     w = np.sqrt(np.maximum(ev, 0.0))
     return np.sort(w[w <= w_max])
 
