@@ -71,7 +71,12 @@ LOW_CASES = [(0.3, 0.5, 1, 6e-4), (-0.5, 0.5, 1, 3.7e-4), (0.45, 0.9, 1, 2e-3), 
 
 @pytest.mark.parametrize("nu,eta,m,w", LOW_CASES)
 def test_f11_near_the_origin_is_free_obeys_navier_and_carries_energy_at_c_g(nu, eta, m, w):
-    test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu, eta, m, w)
+    # the Navier check's interpolant amplifies the profile's rounding by degree^4
+    # (2 / (1 - eta))^2: at eta 0.9, 5e9 for degree 59, which put its residual at its own
+    # noise (1.35e-7 with NumPy 2.4's least squares, below 1e-7 before); 30 resolves a
+    # tenth of the radius's fields and amplifies 16 times less
+    degree = 30 if eta >= 0.8 else 59
+    test_shapes_are_free_on_both_surfaces_obey_navier_and_carry_energy_at_c_g(nu, eta, m, w, degree=degree)
 
 
 #: L(0,1) at the lowest frequencies: the double profile left a surface traction of 1e-7
