@@ -29,9 +29,11 @@ C. Chree, Trans. Camb. Phil. Soc. 14 (1889) 250-369.
 from __future__ import annotations
 
 import numpy as np
+from numba.extending import register_jitable
 from scipy import special
 
-__all__ = ["combine", "combine_nu0", "bessel_set_numpy", "determinant", "scaled_determinant",
+__all__ = ["combine", "combine_ab", "combine_nu0", "combine_nu0_ab", "term_sum", "term_sum_nu0",
+           "bessel_set_numpy", "determinant", "scaled_determinant",
            "scaled_value"]
 
 
@@ -41,6 +43,15 @@ def combine(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b):
     Plain arithmetic only, so that the one formula serves floats (compiled by Numba),
     NumPy arrays and mpmath numbers alike.
     """
+    D, D_X, D_A, D_B = combine_ab(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
+    return D, 2.0 * x * (D_X - D_A - D_B), 2.0 * w * (r * D_A + D_B)
+
+
+@register_jitable
+def combine_ab(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b):
+    """(D, D_X, D_A, D_B): :func:`combine`'s D and its partials in X = x^2, A and B
+    taken as independent (what a rounding of A or B changes D by, for the resolution
+    bound of :func:`pochhammer._kernels.rod_root_noise`)."""
     X = x * x
     A = r * w * w - X
     B = w * w - X
@@ -56,9 +67,7 @@ def combine(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b):
     D_B = (2.0 * A * f1a * f1b + 2.0 * A * BpX * f1a * d1b - 2.0 * BmX * f0a * f1b
            - BmX * BmX * f0a * d1b - 4.0 * X * A * f1a * d0b)
     D_X = 2.0 * A * f1a * f1b + 2.0 * BmX * f0a * f1b - 4.0 * A * f1a * f0b
-    D_x = 2.0 * x * (D_X - D_A - D_B)
-    D_w = 2.0 * w * (r * D_A + D_B)
-    return D, D_x, D_w
+    return D, D_X, D_A, D_B
 
 
 def combine_nu0(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b):
@@ -70,6 +79,13 @@ def combine_nu0(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b):
     contraction. It crosses every other branch, so it is handled in closed form and only
     ``Dt`` is traced. ``r`` is accepted (and must be 1/2) so both forms share a signature.
     """
+    D, D_X, D_A, D_B = combine_nu0_ab(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
+    return D, 2.0 * x * (D_X - D_A - D_B), 2.0 * w * (r * D_A + D_B)
+
+
+@register_jitable
+def combine_nu0_ab(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b):
+    """(D, D_X, D_A, D_B) of :func:`combine_nu0`, as :func:`combine_ab`."""
     X = x * x
     A = r * w * w - X
     B = w * w - X
@@ -82,9 +98,26 @@ def combine_nu0(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b):
     D_A = BpX * d1a * f1b - 2.0 * f0a * f1b - 2.0 * A * d0a * f1b - 2.0 * X * d1a * f0b
     D_B = f1a * f1b + BpX * f1a * d1b - 2.0 * A * f0a * d1b - 2.0 * X * f1a * d0b
     D_X = f1a * f1b - 2.0 * f1a * f0b
-    D_x = 2.0 * x * (D_X - D_A - D_B)
-    D_w = 2.0 * w * (r * D_A + D_B)
-    return D, D_x, D_w
+    return D, D_X, D_A, D_B
+
+
+def term_sum(x, w, r, f0a, f1a, f0b, f1b):
+    """The sum of the absolute values of :func:`combine`'s three terms of D: what one
+    unit of relative rounding in every factor can change D by, to first order (a
+    root's resolution, :func:`pochhammer._kernels.rod_root_noise`)."""
+    X = x * x
+    A = r * w * w - X
+    B = w * w - X
+    return (abs(2.0 * A * (B + X) * f1a * f1b) + abs((B - X) * (B - X) * f0a * f1b)
+            + abs(4.0 * X * A * f1a * f0b))
+
+
+def term_sum_nu0(x, w, r, f0a, f1a, f0b, f1b):
+    """:func:`term_sum` of :func:`combine_nu0`'s three terms."""
+    X = x * x
+    A = r * w * w - X
+    B = w * w - X
+    return abs((B + X) * f1a * f1b) + abs(2.0 * A * f0a * f1b) + abs(2.0 * X * f1a * f0b)
 
 
 def bessel_set_numpy(z, *, with_f2: bool = True):

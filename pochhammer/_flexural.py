@@ -43,7 +43,8 @@ import numpy as np
 from numba.extending import register_jitable
 from scipy import special
 
-__all__ = ["combine_flexural", "cofactors3", "g_set_numpy", "plane_strain_factor",
+__all__ = ["combine_flexural", "combine_flexural_ab", "flexural_entries", "cofactors3", "g_set_numpy",
+           "plane_strain_factor",
            "cutoffs_flexural"]
 
 
@@ -56,12 +57,39 @@ def cofactors3(e11, e12, e13, e21, e22, e23, e31, e32, e33):
             e12 * e23 - e13 * e22, -(e11 * e23 - e13 * e21), e11 * e22 - e12 * e21)
 
 
+@register_jitable
+def flexural_entries(x, w, r, m, ga0, ga1, gb0, gb1, gb2):
+    """The nine entries (e11, e12, e13, e21, ..., e33) of the F(m,n) matrix (module
+    notes) from the g set at A (``ga*``) and B (``gb*``). Plain arithmetic."""
+    X = x * x
+    A = r * w * w - X
+    B = w * w - X
+    mm = m * (m - 1.0)
+    return ((X - B) * ga0 + 2.0 * mm * ga0 + 2.0 * A * ga1,
+            x * (B * gb2 - gb0),
+            2.0 * m * ((m - 1.0) * gb0 - B * gb1),
+            -2.0 * m * ((m - 1.0) * ga0 - A * ga1),
+            x * B * gb2,
+            -2.0 * mm * gb0 - 2.0 * B * gb1 + B * gb0,
+            2.0 * x * (m * ga0 - A * ga1),
+            -(m * gb0 + (X - B) * gb1),
+            m * x * gb0)
+
+
 def combine_flexural(x, w, r, m, ga0, ga1, ga2, gb0, gb1, gb2):
     """Determinant ``D`` of the F(m,n) matrix and its partials ``D_x``, ``D_w``.
 
     ``ga*`` are g_m, g_{m+1}, g_{m+2} at A, ``gb*`` at B (scaled alike per argument).
     Plain arithmetic only, so one formula serves Numba, NumPy and mpmath.
     """
+    D, Dx_ab, D_A, D_B = combine_flexural_ab(x, w, r, m, ga0, ga1, ga2, gb0, gb1, gb2)
+    return D, Dx_ab - 2.0 * x * (D_A + D_B), 2.0 * w * (r * D_A + D_B)
+
+
+@register_jitable
+def combine_flexural_ab(x, w, r, m, ga0, ga1, ga2, gb0, gb1, gb2):
+    """(D, D_x at fixed A and B, D_A, D_B) of :func:`combine_flexural` (A and B taken
+    as independent: what a rounding of A or B changes D by)."""
     X = x * x
     A = r * w * w - X
     B = w * w - X
@@ -70,31 +98,23 @@ def combine_flexural(x, w, r, m, ga0, ga1, ga2, gb0, gb1, gb2):
     dgb0 = -0.5 * gb1
     dgb1 = -0.5 * gb2
     mm = m * (m - 1.0)
-    # entries e, and partials at fixed (A, B): ex (d/dx), ea (d/dA), eb (d/dB)
-    e11 = (X - B) * ga0 + 2.0 * mm * ga0 + 2.0 * A * ga1
+    e11, e12, e13, e21, e22, e23, e31, e32, e33 = flexural_entries(x, w, r, m, ga0, ga1, gb0, gb1, gb2)
+    # partials of the entries at fixed (A, B): ex (d/dx), ea (d/dA), eb (d/dB)
     e11x = 2.0 * x * ga0
     e11a = (X - B) * dga0 + 2.0 * mm * dga0 + 2.0 * ga1 + 2.0 * A * dga1
     e11b = -ga0
-    e21 = -2.0 * m * ((m - 1.0) * ga0 - A * ga1)
     e21a = -2.0 * m * ((m - 1.0) * dga0 - ga1 - A * dga1)
-    e31 = 2.0 * x * (m * ga0 - A * ga1)
     e31x = 2.0 * (m * ga0 - A * ga1)
     e31a = 2.0 * x * (m * dga0 - ga1 - A * dga1)
     # x (B g_{m+2} - g_m) = x (2(m+1) g_{m+1} - 2 g_m): its B-derivative from the latter
-    e12 = x * (B * gb2 - gb0)
     e12x = B * gb2 - gb0
     e12b = x * (2.0 * (m + 1.0) * dgb1 - 2.0 * dgb0)
-    e22 = x * B * gb2
     e22x = B * gb2
     e22b = x * (2.0 * (m + 1.0) * dgb1 - dgb0)
-    e32 = -(m * gb0 + (X - B) * gb1)
     e32x = -2.0 * x * gb1
     e32b = -(m * dgb0 - gb1 + (X - B) * dgb1)
-    e13 = 2.0 * m * ((m - 1.0) * gb0 - B * gb1)
     e13b = 2.0 * m * ((m - 1.0) * dgb0 - gb1 - B * dgb1)
-    e23 = -2.0 * mm * gb0 - 2.0 * B * gb1 + B * gb0
     e23b = -2.0 * mm * dgb0 - 2.0 * gb1 - 2.0 * B * dgb1 + gb0 + B * dgb0
-    e33 = m * x * gb0
     e33x = m * gb0
     e33b = m * x * dgb0
     c11, c12, c13, c21, c22, c23, c31, c32, c33 = cofactors3(e11, e12, e13, e21, e22, e23, e31, e32, e33)
@@ -104,9 +124,7 @@ def combine_flexural(x, w, r, m, ga0, ga1, ga2, gb0, gb1, gb2):
     D_A = c11 * e11a + c21 * e21a + c31 * e31a
     D_B = (c11 * e11b + c12 * e12b + c22 * e22b + c32 * e32b + c13 * e13b + c23 * e23b
            + c33 * e33b)
-    D_x = Dx_ab - 2.0 * x * (D_A + D_B)
-    D_w = 2.0 * w * (r * D_A + D_B)
-    return D, D_x, D_w
+    return D, Dx_ab, D_A, D_B
 
 
 #: Below this Bessel argument s the g_n come from their Taylor series (8 terms: the
@@ -211,11 +229,8 @@ def _cutoffs_flexural(r: float, m: int, w_limit: float):
 
 
 def mp_g_set(ctx, z, m: int):
-    """(g_m, g_{m+1}, g_{m+2}) at z in the mpmath context ``ctx`` (unscaled)."""
-    if z == 0:
-        return tuple(ctx.mpf(1) / (ctx.mpf(2) ** n * ctx.factorial(n)) for n in (m, m + 1, m + 2))
-    if z > 0:
-        s = ctx.sqrt(z)
-        return tuple(ctx.besselj(n, s) / s ** n for n in (m, m + 1, m + 2))
-    s = ctx.sqrt(-z)
-    return tuple(ctx.besseli(n, s) / s ** n for n in (m, m + 1, m + 2))
+    """(g_m, g_{m+1}, g_{m+2}) at z in the mpmath context ``ctx`` (unscaled), from one
+    power series (:func:`pochhammer._mp_bessel.g_set`)."""
+    from ._mp_bessel import g_set
+
+    return g_set(ctx, m, z)

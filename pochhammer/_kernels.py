@@ -15,14 +15,17 @@ from __future__ import annotations
 
 import types
 
+import math
+
 import numba
+import numpy as np
 
 from . import _continuation as C
 from ._bessel_table import table_eval
 from ._continuation import (STATUS_CAPACITY, STATUS_OK, STATUS_RUNAWAY,  # noqa: F401 (re-exported)
                             STATUS_STEP_UNDERFLOW, _backward_error, _hermite, order_by_query)
-from ._determinant import combine, combine_nu0
-from ._flexural import combine_flexural
+from ._determinant import combine, combine_ab, combine_nu0, combine_nu0_ab, term_sum, term_sum_nu0
+from ._flexural import combine_flexural, combine_flexural_ab, flexural_entries
 from ._pipe_flexural import pipe_f_det
 from ._pipe_longitudinal import pipe_det
 from ._pipe_thin import thin_det
@@ -49,6 +52,8 @@ NU0_FORMS = (FORM_NU0, FORM_PIPE_L_NU0)
 _combine = numba.njit(cache=True)(combine)
 _combine_nu0 = numba.njit(cache=True)(combine_nu0)
 _combine_flexural = numba.njit(cache=True)(combine_flexural)
+_term_sum = numba.njit(cache=True)(term_sum)
+_term_sum_nu0 = numba.njit(cache=True)(term_sum_nu0)
 
 
 @numba.njit(cache=True)
@@ -63,6 +68,58 @@ def det_rod(x, w, r, form, tab):
     if form == FORM_NU0:
         return _combine_nu0(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
     return _combine(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
+
+
+#: Scale of the solid rod's root-resolution bound (rod_root_noise), in units of the
+#: double epsilon. Calibrated against the independent mpmath oracles' roots (Eq. (1) in
+#: complex mpmath, the flexural determinant from the potentials): 1462 roots of L(0,n)
+#: and F(m,n), m = 1, 2, 5, nu -0.9 to 0.49, at f / f_c - 1 = 1e-8 to 1e-2 above the
+#: first four cutoffs and at random frequencies; the actual error was at most 6.6 units
+#: (median 1.2, errors above 1e-14), so 20 keeps the bound 3x above every one
+#: (tests/pochhammer/test_near_cutoff_resolution.py checks the largest cases).
+ROD_VALUE_ULPS = 20.0
+
+
+@numba.njit(cache=True)
+def rod_root_noise(x, w, r, form, tab):
+    """Relative uncertainty of a solid rod's roots x at fixed w (arrays) that its double
+    determinant can resolve: ROD_VALUE_ULPS * eps * (N + |D_A| (r w^2 + x^2) +
+    |D_B| (w^2 + x^2)) / |x D_x|. N is the sum of the absolute values of D's terms
+    (L(0,n)) or the permanent of the absolute values of the F(m,n) matrix: D's change,
+    to first order, under one unit of relative rounding of every factor. The other two
+    terms are the roundings of A = r w^2 - x^2 and B = w^2 - x^2 (D_A, D_B with A and B
+    taken as independent); they dominate near a cutoff, where x^2 is lost in A and B
+    and where a shear factor J_m(beta a)-like value is near its zero, so that its own
+    relative rounding is no measure of its error. The bound grows as 1 / x^2 towards a
+    cutoff (D_x vanishes with x): at w / w_c - 1 = 1e-8 a double root is good to 1e-9
+    to 1e-7 only. Infinite where it cannot be formed (outside the table, or D_x = 0)."""
+    out = np.empty(x.shape[0])
+    for i in range(x.shape[0]):
+        xi, wi = x[i], w[i]
+        X = xi * xi
+        f0a, f1a, f2a, _ = table_eval(r * wi * wi - X, tab)
+        f0b, f1b, f2b, _ = table_eval(wi * wi - X, tab)
+        if form >= FORM_FLEXURAL:
+            m = float(form - FORM_FLEXURAL)
+            e11, e12, e13, e21, e22, e23, e31, e32, e33 = flexural_entries(xi, wi, r, m, f0a, f1a, f0b, f1b, f2b)
+            N = (abs(e11) * (abs(e22 * e33) + abs(e23 * e32)) + abs(e12) * (abs(e21 * e33) + abs(e23 * e31))
+                 + abs(e13) * (abs(e21 * e32) + abs(e22 * e31)))
+            _, Dx_ab, D_A, D_B = combine_flexural_ab(xi, wi, r, m, f0a, f1a, f2a, f0b, f1b, f2b)
+            Dx = Dx_ab - 2.0 * xi * (D_A + D_B)
+        else:
+            if form == FORM_NU0:
+                N = _term_sum_nu0(xi, wi, r, f0a, f1a, f0b, f1b)
+                _, D_X, D_A, D_B = combine_nu0_ab(xi, wi, r, f0a, f1a, f2a, f0b, f1b, f2b)
+            else:
+                N = _term_sum(xi, wi, r, f0a, f1a, f0b, f1b)
+                _, D_X, D_A, D_B = combine_ab(xi, wi, r, f0a, f1a, f2a, f0b, f1b, f2b)
+            Dx = 2.0 * xi * (D_X - D_A - D_B)
+        u = wi * wi
+        N += abs(D_A) * (abs(r * u) + X) + abs(D_B) * (u + X)
+        den = abs(xi * Dx)
+        v = ROD_VALUE_ULPS * 2.220446049250313e-16 * N / den if den > 0.0 else math.inf
+        out[i] = v if math.isfinite(v) else math.inf
+    return out
 
 
 @numba.njit(cache=True)
@@ -109,6 +166,11 @@ _PIPE_F = _compile_family(det_pipe_f, "pipe_f")
 _PIPE_THIN = _compile_family(det_pipe_thin, "pipe_thin")
 
 
+def rod_form(form: int) -> bool:
+    """Whether ``form`` is a solid rod's (L(0,n) or F(m,n); det_rod)."""
+    return form in (FORM_GENERAL, FORM_NU0) or FORM_FLEXURAL <= form < FORM_PIPE_F
+
+
 def gazis_pipe_f(form: int) -> bool:
     """Whether ``form`` is a pipe's F(m,n) on Gazis's 6x6 (not the thin wall's transfer
     matrix)."""
@@ -128,5 +190,6 @@ def family(form: int) -> types.SimpleNamespace:
     return _ROD
 
 
-__all__ = ["family", "gazis_pipe_f", "det_rod", "det_pipe_l", "det_pipe_f", "det_pipe_thin", "_hermite",
+__all__ = ["family", "rod_form", "gazis_pipe_f", "det_rod", "rod_root_noise", "det_pipe_l", "det_pipe_f",
+           "det_pipe_thin", "_hermite",
            "_backward_error", "order_by_query"]

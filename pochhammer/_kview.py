@@ -18,9 +18,9 @@ import numpy as np
 from . import _kernels as K
 from ._rod import poisson_ratio_of
 from ._torsional import torsional_zeros
-from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NOISY_SHIFT_FACTOR, NU_ZERO_TOL, ONE_STEP_NOISE, RTOL,
+from ._tracer import (BACKWARD_TOL, MAX_ITER, NEWTON_TOL, NU_ZERO_TOL, ONE_STEP_NOISE, RTOL,
                       TracerError, _f11_origin_root_w, _f11_start, _f11_start_value, _form, _mp_w, _thin_rescue, _trace,
-                      mp_determinant, newton_curvature, noisy_dps, pipe_noise)
+                      mp_determinant, newton_curvature, noisy_dps, noisy_shift, root_noise)
 
 __all__ = ["ZGV_DPS", "frequencies_dimensionless", "zgv_dimensionless"]
 
@@ -72,12 +72,12 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
             W = np.concatenate([math.sqrt(2.0) * x[:, None], W], axis=1)
             S = np.concatenate([np.full((x.size, 1), math.sqrt(2.0)), S], axis=1)
             C = np.concatenate([np.ones((x.size, 1), dtype=bool), C], axis=1)
-            apart = np.concatenate([np.zeros((x.size, 1), dtype=bool), apart], axis=1)
+            apart = np.concatenate([np.ones((x.size, 1), dtype=bool), apart], axis=1)  # exact
             R_apart = np.concatenate([np.zeros((x.size, 1)), R_apart], axis=1)
         R = np.where(apart, R_apart, _residuals(r, form, tab, x, np.where(apart, np.nan, W)))
         C = C & ~(R > max(BACKWARD_TOL, rtol))
-        if eta > 0.0:  # roots the double determinant cannot resolve to rtol
-            _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol)
+        # roots the double determinant cannot resolve to rtol
+        _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol)
         traced = W[:, 1:] if nu0 else W
         for q in range(x.size):  # one symmetry class: branches never cross for k > 0
             v = traced[q][np.isfinite(traced[q]) & (traced[q] <= w_max)]
@@ -96,20 +96,20 @@ def frequencies_dimensionless(r: float, x: np.ndarray, w_max: float, *, order: i
 
 
 def _polish_noisy(r, x, W, S, C, R, apart, form, tab, order, eta, rtol):
-    """A pipe's roots whose double-precision resolution (its bound in x at fixed w, as a
-    relative error in w at fixed x) is worse than rtol: a F(1,n) root near the origin
-    first on the 6x6 over w^4 (_f11_origin_root_w), a F(m,n) root of Gazis's 6x6 then
+    """Roots (of a pipe or a solid rod) whose double-precision resolution (its bound in x
+    at fixed w, as a relative error in w at fixed x) is worse than rtol: a F(1,1) root near
+    the origin first on the form over w^2 or w^4 (_f11_origin_root_w), a F(m,n) root of Gazis's 6x6 then
     by Newton in w on the wall's transfer matrix (_thin_rescue), else Newton in w
     in mpmath with the digits the cancellation costs, to a thousandth of rtol (one step
     where the double root is resolved to ONE_STEP_NOISE and its curvature certifies
     the step: _mp_polish's rule, in w); flagged (C False) if that does not converge
-    within NOISY_SHIFT_FACTOR times the bound of the double root."""
+    within noisy_shift (NOISY_SHIFT_FACTOR times the double root's bound, at least 1e-12)."""
     q_, b_ = np.nonzero(np.isfinite(W) & ~apart & (x[:, None] > 0))
-    noise = pipe_noise(x[q_], W[q_, b_], r, form, tab) * np.abs(S[q_, b_] * x[q_] / W[q_, b_])
+    noise = root_noise(x[q_], W[q_, b_], r, form, tab) * np.abs(S[q_, b_] * x[q_] / W[q_, b_])
     for q, b, nz in zip(q_[noise > rtol], b_[noise > rtol], noise[noise > rtol]):
         w0 = float(W[q, b])
-        shift = max(1e-12, NOISY_SHIFT_FACTOR * nz)
-        if order == 1:  # near the origin, first on the 6x6 over w^4
+        shift = noisy_shift(float(nz), 1e-12)
+        if order == 1 and b == 0:  # F(1,1) near the origin, first on the form over w^2 (w^4)
             got = _f11_origin_root_w(r, float(x[q]), w0, rtol, MAX_ITER, eta, shift)
             if got is not None:
                 W[q, b], S[q, b], R[q, b] = got

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["jy_n", "ik_n", "jy_n1_n", "ik_n1_n"]
+__all__ = ["jy_n", "ik_n", "jy_n1_n", "ik_n1_n", "g_set"]
 
 #: Bits summed beyond the context's precision and the series' cancellation.
 GUARD_BITS = 20
@@ -150,3 +150,44 @@ def ik_n1_n(ctx, n: int, z):
     """((I_{n-1}(z), K_{n-1}(z)), (I_n(z), K_n(z))) from one series: integer n >= 1,
     real z > 0."""
     return _pair(ctx, n, z, True, True)
+
+
+#: Beyond this |z| (= s^2) :func:`g_set` takes mpmath's own functions: the series'
+#: cancellation (1.44 s bits for z > 0) then costs more than their asymptotic expansions.
+G_SERIES_Z_MAX = 300.0 ** 2
+
+
+def g_set(ctx, n: int, z):
+    """(g_n, g_{n+1}, g_{n+2}) at real z in the precision of ``ctx``, with the entire
+    functions g_n(z) = J_n(s) / s^n (z = s^2 >= 0), I_n(s) / s^n (z = -s^2 < 0),
+    g_n(0) = 1 / (2^n n!): the solid rod's Bessel set. All three from one power series,
+    g_n(z) = sum_k (-z/4)^k / (2^n k! (n+k)!) (DLMF 10.2.2, 10.25.2), whose terms give
+    g_{n+1}'s and g_{n+2}'s on division by 2 (n+1+k) and 4 (n+1+k) (n+2+k), summed in
+    fixed point with 1.5 s bits more for the cancellation of the alternating sum
+    (z > 0). mpmath's own functions beyond G_SERIES_Z_MAX."""
+    from mpmath.libmp import from_man_exp, to_fixed
+
+    n = int(n)
+    if n < 0:
+        raise ValueError(f"n={n!r} must be an integer >= 0")
+    z = ctx.convert(z)
+    zf = float(z)
+    if abs(zf) > G_SERIES_Z_MAX:
+        s_ = ctx.sqrt(abs(z))
+        f = ctx.besselj if zf > 0 else ctx.besseli
+        return tuple(f(k, s_) / s_ ** k for k in (n, n + 1, n + 2))
+    wp = ctx.prec + GUARD_BITS + (int(1.5 * math.sqrt(zf)) if zf > 0 else 0) + 2 * n + 8
+    one = 1 << wp
+    q = to_fixed((abs(z) / 4)._mpf_, wp) if zf != 0.0 else 0
+    term = one // math.factorial(n)
+    s0, s1, s2 = term, term // (n + 1), term // ((n + 1) * (n + 2))
+    k = 0
+    while term != 0:
+        k += 1
+        term = (term * q >> wp) // (k * (n + k))
+        if zf > 0:
+            term = -term
+        s0 += term
+        s1 += term // (n + 1 + k)
+        s2 += term // ((n + 1 + k) * (n + 2 + k))
+    return tuple(ctx.make_mpf(from_man_exp(v, -wp - n - j)) for j, v in enumerate((s0, s1, s2)))

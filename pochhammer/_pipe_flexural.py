@@ -604,7 +604,9 @@ def pipe_f_det(x, w, r, tab):
 #: Calibrated against mpmath roots of the independent Gazis determinant (nu -0.9 to 0.49,
 #: eta 0.1 to 0.99, m 1 to 5, 76 roots; tests/pochhammer/test_pipe_flexural.py): per unit
 #: the bound N / |x D_x| was 0.7 to 1100 times the actual error (median 50, for errors
-#: above 1e-14); 5 keeps it above every error measured by at least 3.5x. (Perturbing the
+#: above 1e-14); 5 keeps it above every error measured by at least 3.5x. (Just above
+#: cutoffs the errors reach 3.6 units: the tracer's decision, _tracer.root_noise, takes
+#: twice this there and adds a term for the rounding of A and B.) (Perturbing the
 #: table values in random sign patterns instead gave no tighter estimate for eight times
 #: the cost.)
 VALUE_ULPS = 5.0

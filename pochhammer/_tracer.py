@@ -209,7 +209,7 @@ F11_NOISE_TARGET = 1e-13
 #: pessimistic on the median), which a thin wall hardly gets below (1e-9 at eta 0.95):
 #: from there the double root serves the continuation (its Newton accepts a stall at
 #: NOISE_STEP = 1e-8), and every final root whose bound exceeds rtol is solved again
-#: (_polish_noisy_pipe_roots: near the origin on the 6x6 over w^4, else mpmath).
+#: (_polish_noisy_roots: near the origin on the 6x6 over w^4, else mpmath).
 F11_NOISE_TARGET_PIPE = 1e-8
 #: A node of F(1,1) is solved in double precision, on the determinant with its factor in
 #: w divided out (_f11_origin_root_w), where that resolves it to this (relative in w);
@@ -564,16 +564,6 @@ class Roots:
     reason: np.ndarray
 
 
-def _mp_bessel_set(ctx, z):
-    if z == 0:
-        return ctx.mpf(1), ctx.mpf(1) / 2, ctx.mpf(1) / 8
-    if z > 0:
-        s = ctx.sqrt(z)
-        return ctx.besselj(0, s), ctx.besselj(1, s) / s, ctx.besselj(2, s) / z
-    s = ctx.sqrt(-z)
-    return ctx.besseli(0, s), ctx.besseli(1, s) / s, ctx.besseli(2, s) / (s * s)
-
-
 def mp_determinant(x, w, r, ctx=None, order: int = 0, eta: float = 0.0):
     """(D, D_x, D_w) unscaled, in the mpmath context ``ctx`` (default: mpmath's own):
     L(0,n) for ``order`` 0, F(order,n) otherwise."""
@@ -586,8 +576,8 @@ def mp_determinant(x, w, r, ctx=None, order: int = 0, eta: float = 0.0):
     if order > 0:
         return combine_flexural(x, w, r, order, *mp_g_set(ctx, r * w * w - x * x, order),
                                 *mp_g_set(ctx, w * w - x * x, order))
-    fa = _mp_bessel_set(ctx, r * w * w - x * x)
-    fb = _mp_bessel_set(ctx, w * w - x * x)
+    fa = mp_g_set(ctx, r * w * w - x * x, 0)  # (f0, f1, f2) = (g_0, g_1, g_2)
+    fb = mp_g_set(ctx, w * w - x * x, 0)
     return combine(x, w, r, *fa, *fb)
 
 
@@ -724,24 +714,65 @@ def _add_plane_wave(w, br, tab, query, mode, x, slope, conv, res, form):
             np.concatenate([res, np.zeros(w.size)]))
 
 
-#: A pipe's root whose double-precision resolution (pipe_root_noise) is worse than
-#: rtol is polished in mpmath with RESCUE_DPS + log10(noise / 1e-16) digits; it may move
-#: by at most max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise) from the double root.
+#: A root whose double-precision resolution (root_noise) is worse than rtol is polished
+#: in mpmath with RESCUE_DPS + log10(noise / 1e-16) digits; it may move by at most
+#: max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise) from the double root
+#: (:func:`noisy_dps`, :func:`noisy_shift`).
 NOISY_SHIFT_FACTOR = 100.0
 
 
+#: Digits a root's mpmath polish adds to RESCUE_DPS where its resolution bound is not
+#: finite (a partial of the double determinant rounded to zero there): all of double's.
+NO_BOUND_EXTRA_DPS = 16
+
+
 def noisy_dps(noise: float) -> int:
-    """mpmath digits for a root the double determinant resolves only to ``noise``."""
+    """mpmath digits for a root the double determinant resolves only to ``noise``
+    (RESCUE_DPS + NO_BOUND_EXTRA_DPS where the bound is not finite)."""
+    if not math.isfinite(noise):
+        return RESCUE_DPS + NO_BOUND_EXTRA_DPS
     return RESCUE_DPS + int(math.ceil(math.log10(max(noise, 1e-16) / 1e-16)))
 
 
-def pipe_noise(x, w, r, form, tab):
-    """Relative resolution in x at fixed w of a pipe's roots (x, w) (arrays)."""
-    if form >= K.FORM_PIPE_THIN:
+def noisy_shift(noise: float, floor: float = MPMATH_MAX_SHIFT) -> float:
+    """Largest relative move of the polish of a root resolved only to ``noise``:
+    max(floor, NOISY_SHIFT_FACTOR * noise), and ``floor`` alone where the bound is not
+    finite (without one, a far move is as likely another branch's root as this one)."""
+    return max(floor, NOISY_SHIFT_FACTOR * noise) if math.isfinite(noise) else floor
+
+
+#: Weights (units of the double epsilon) of _continuation.ab_rounding, the roots' change
+#: under one unit of rounding of A = r w^2 - x^2 and B = w^2 - x^2, in a pipe's
+#: root-resolution bound (root_noise; the entries' own rounding, VALUE_ULPS of
+#: _pipe_longitudinal and _pipe_flexural, is the other term). Near a cutoff (k -> 0) both
+#: grow as 1 / k^2, and the errors there exceed what one unit explains: the Bessel values
+#: near their zeros are good to their table's absolute accuracy only, which the term
+#: stands for. Calibrated against the independent Gazis oracles' roots just above the
+#: cutoffs (f / f_c - 1 = 1e-8 to 1e-2; 9 pipes, nu -0.95 to 0.49, eta 0.1 to 0.85,
+#: L(0,n) and F(m,n) up to m = 8; 122 and 902 roots): every error is at most a third of
+#: the bound (the L(0,n) errors are up to 9 times one unit of this term, the F(m,n)
+#: errors up to 43 times it where the entries' term does not cover them).
+PIPE_L_AB_ULPS = 30.0
+PIPE_F_AB_ULPS = 120.0
+#: ... and the factor on a pipe's F(m,n) entries' term (pipe_f_root_noise, calibrated
+#: away from cutoffs at VALUE_ULPS = 5): just above F(3,n)'s cutoffs (nu 0.3, eta 0.5)
+#: the errors reach 3.6 of its units, where the A-and-B term is small.
+PIPE_F_ENTRY_FACTOR = 2.0
+
+
+def root_noise(x, w, r, form, tab):
+    """Relative resolution in x at fixed w of the roots (x, w) (arrays) of a pipe or a
+    solid rod (K.rod_root_noise)."""
+    if K.rod_form(form):
+        return K.rod_root_noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r, form, tab)
+    if form >= K.FORM_PIPE_THIN:  # (no Bessel values, nor A and B, to round)
         return thin_root_noise(x, w, r, tab)
+    x, w = np.asarray(x, dtype=float), np.asarray(w, dtype=float)
     if form >= K.FORM_PIPE_F:
-        return pipe_f_root_noise(x, w, r, tab)
-    return pipe_root_noise(x, w, r, tab, form == K.FORM_PIPE_L_NU0)
+        values, weight = PIPE_F_ENTRY_FACTOR * pipe_f_root_noise(x, w, r, tab), PIPE_F_AB_ULPS
+    else:
+        values, weight = pipe_root_noise(x, w, r, tab, form == K.FORM_PIPE_L_NU0), PIPE_L_AB_ULPS
+    return values + weight * 2.220446049250313e-16 * K.family(form).ab_rounding(x, w, r, form, tab)
 
 
 #: Newton steps of a transfer-matrix rescue (_thin_rescue) before it gives up.
@@ -753,11 +784,11 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
     (relative), solved again by Newton in x at fixed w (``in_w``: in w at fixed x) on the
     wall's transfer matrix (_pipe_thin: the same modes, 15-170 us per evaluation against
     1-50 ms for the mpmath 6x6). Returns (the new x, or w, dw/dx, backward error) if it
-    converges to rtol, stays within max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise) of
-    where it started, the transfer matrix resolves it to rtol (thin_root_noise,
-    thin_w_noise) and its backward error is at most max(BACKWARD_TOL, rtol); else None
-    (the caller goes on to mpmath). Its rounding grows with
-    k (b - a), so it serves the low-frequency roots of thick walls (F(1,1) near k = 0).
+    converges to rtol, stays within noisy_shift(noise) of where it started, the transfer
+    matrix resolves it to rtol (thin_root_noise, thin_w_noise) and its backward error is
+    at most max(BACKWARD_TOL, rtol); else None (the caller goes on to mpmath). Its
+    rounding grows with k (b - a), so it serves the low-frequency roots of thick walls
+    (F(1,1) near k = 0).
     The resolution is judged where the root starts (it moves by at most the shift
     allowed, over which the bound does not change), before any Newton step is spent."""
     tab = thin_table(eta, order)
@@ -780,25 +811,29 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
     else:
         return None
     v = w if in_w else x
-    if not abs(v - v0) <= max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise) * abs(v0):
+    if not abs(v - v0) <= noisy_shift(noise) * abs(v0):
         return None
     D, Dx, Dw = thin_det(x, w, r, tab)
     res = float(K._backward_error(x, w, D, Dx, Dw))
     return (v, -Dx / Dw, res) if res <= max(BACKWARD_TOL, rtol) else None
 
 
-def _polish_noisy_pipe_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apart,
-                             rtol, maxiter, order=0):
-    """Thin walls (and nu -> -1) cost the pipe's determinant digits: the rows of the two
-    surfaces nearly cancel. Roots it cannot resolve to rtol are solved again, in place:
+def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apart,
+                        rtol, maxiter, order=0, mode=None):
+    """Roots the double determinant cannot resolve to rtol (root_noise): near a cutoff,
+    where the condition number of k grows as 1 / k^2 (a solid rod's or a pipe's); in
+    thin walls (and as nu -> -1), where the rows of a pipe's two surfaces nearly
+    cancel. They are solved again, in place:
     a F(m,n) root of Gazis's 6x6 first on the wall's transfer matrix (_thin_rescue), then,
     and every other, in mpmath; one that does not converge there is flagged with the
-    reason. A F(1,n) root near the origin (|A|, |B| <= Z_MAX_PIPE) is tried first on the
-    6x6 over w^4 (_f11_origin_root), which has no cancellation there."""
-    noise = pipe_noise(x, wq, r, form, tab)
+    reason. A F(1,1) root (``mode`` 0) near the origin (|A|, |B| <= Z_MAX, Z_MAX_PIPE) is
+    tried first on the 3x3 over w^2 or the 6x6 over w^4 (_f11_origin_root), which have
+    no cancellation there (not a root near a cutoff: their resolution bounds are the
+    origin's, blind to the cutoff's)."""
+    noise = root_noise(x, wq, r, form, tab)
     for i in np.flatnonzero((noise > rtol) & (x > 0.0) & ~apart):
-        shift = max(MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR * noise[i])
-        if order == 1:
+        shift = noisy_shift(float(noise[i]))
+        if order == 1 and (mode is None or mode[i] == 0):
             got = _f11_origin_root(r, float(wq[i]), float(x[i]), rtol, maxiter, eta, shift)
             if got is not None:
                 apart[i] = True
@@ -986,7 +1021,10 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
                 x[i], slope[i], res[i] = got
                 continue
         noise = float(_f11_noise(r, np.array([x0]), wt[i:i + 1], eta)[0])
-        dps = max(mp_dps, RESCUE_DPS + int(max(0.0, math.log10(noise / 1e-16))) + 5)
+        if math.isfinite(noise):
+            dps = max(mp_dps, RESCUE_DPS + int(max(0.0, math.log10(noise / 1e-16))) + 5)
+        else:  # its D_w rounded to zero there: no estimate, so the origin's rule alone
+            dps = max(mp_dps, _f11_dps(x0, eta))
         if eta > 0.0:
             dps = max(dps, _f11_dps(x0, eta))
         xi, si, ok, ri = _mp_polish(x0, float(wt[i]), r, dps, int(maxiter),
@@ -1050,11 +1088,10 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     reason = np.full(x.size, "", dtype=object)
     reason[~conv] = f"Newton did not meet rtol={rtol:g} in maxiter={maxiter} iterations"
     apart = np.zeros(x.size, dtype=bool)  # solved apart already: no rescue or polish
-    if eta > 0.0:
-        if order == 1:  # F(1,1) near the origin is solved apart, below
-            apart[(mode == 0) & (w[query] < _f11_start(r, eta)[1][-1])] = True
-        _polish_noisy_pipe_roots(r, eta, form, tab, w[query], x, slope, conv, res, reason,
-                                 apart, rtol, int(maxiter), order)
+    if order == 1:  # F(1,1) near the origin is solved apart, below
+        apart[(mode == 0) & (w[query] < _f11_start(r, eta)[1][-1])] = True
+    _polish_noisy_roots(r, eta, form, tab, w[query], x, slope, conv, res, reason, apart, rtol,
+                        int(maxiter), order, mode)
     if form in K.NU0_FORMS:
         n0 = x.size
         query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,

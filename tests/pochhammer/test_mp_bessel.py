@@ -5,7 +5,7 @@ evaluated at 20 more digits."""
 import mpmath
 import pytest
 
-from pochhammer._mp_bessel import ik_n, ik_n1_n, jy_n, jy_n1_n
+from pochhammer._mp_bessel import g_set, ik_n, ik_n1_n, jy_n, jy_n1_n
 
 Z = [1e-8, 0.01, 0.3, 1.0, 2.404825557695773, 3.8317059702075125, 7.3, 13.0, 18.9, 33.0, 61.0, 79.0,
      150.0]  # K beyond 80 and Y beyond 300: mpmath's own
@@ -71,3 +71,31 @@ def test_two_orders_refuse_bad_input(n, z, match):
     ctx = mpmath.MPContext()
     with pytest.raises(ValueError, match=match):
         ik_n1_n(ctx, n, z)
+
+
+@pytest.mark.parametrize("dps", [20, 35, 60])
+@pytest.mark.parametrize("n", [0, 1, 3, 10])
+def test_g_set_equals_mpmaths_functions(dps, n):
+    """g_n, g_{n+1}, g_{n+2} (J_k(s) / s^k for z = s^2 >= 0, I_k(s) / s^k below) from one
+    series, against mpmath's besselj and besseli; J's error on the envelope's scale
+    sqrt(J^2 + Y^2) / s^k, since J oscillates."""
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    tol = ctx.mpf(10) ** (3 - dps)
+    for z in [0.0, 1e-30, 1e-8, 0.3, 14.68, 37.5, 400.0, 4000.0, 8.9e4, 1e5,
+              -1e-8, -0.5, -30.0, -900.0, -8000.0, 1e5 * -1]:
+        got = g_set(ctx, n, z)
+        with ctx.workdps(dps + 20):
+            zz = ctx.mpf(z)
+            for k, g in zip((n, n + 1, n + 2), got):
+                if zz == 0:
+                    ref = 1 / (ctx.mpf(2) ** k * ctx.factorial(k))
+                    scale = ref
+                elif zz > 0:
+                    s = ctx.sqrt(zz)
+                    ref = ctx.besselj(k, s) / s ** k
+                    scale = ctx.hypot(ctx.besselj(k, s), ctx.bessely(k, s)) / s ** k
+                else:
+                    s = ctx.sqrt(-zz)
+                    ref = scale = ctx.besseli(k, s) / s ** k
+                assert abs(g - ref) <= tol * scale, (n, k, z)

@@ -186,6 +186,29 @@ def test_euler_bernoulli_limit_of_the_hollow_section(eta):
     assert abs(rem[2] / rem[1] - 4) < 0.05 and abs(rem[1] / rem[0] - 4) < 0.05, rem
 
 
+@pytest.mark.parametrize("w", [1.9588073428017308e-07, 1.9588073428017305e-11])
+def test_f11_where_the_double_6x6_has_no_resolution_estimate(w):
+    """Far below the kb where the double 6x6 is trusted its partial D_w can round to
+    exactly zero at the start point, so that its resolution bound is infinite (these two
+    frequencies: a steel pipe, 5/10 mm, at 0.01 and 1e-6 Hz). The root is still found
+    in mpmath (it raised OverflowError), and it is Euler-Bernoulli's bending of the
+    hollow section to O(x^2)."""
+    from pochhammer import _tracer as T
+
+    r, eta = r_of(0.3), 0.5
+    px, pw, _ = T._f11_start(r, eta)
+    x0 = float(np.interp(math.sqrt(w), np.sqrt(pw), px))
+    assert not np.isfinite(T._f11_noise(r, np.array([x0]), np.array([w]), eta)[0])  # the case
+    roots = solve_roots(r, np.array([w]), order=1, eta=eta)
+    assert roots.converged.all() and roots.x.size == 1
+    c0 = math.sqrt(2 * (1 + 0.3))
+    rg = math.sqrt(1 + eta * eta) / 2
+    x_eb = math.sqrt(w / (c0 * rg))
+    rem = roots.x[0] / x_eb - 1
+    assert 0 < rem < 2 * x_eb * x_eb, rem  # w falls below w_EB as x^2, so x lies above x_EB
+    assert abs(roots.slope[0] / (2 * c0 * rg * roots.x[0]) - 1) < 4 * x_eb * x_eb
+
+
 def test_group_velocity_is_the_slope_of_the_oracle_roots():
     r, eta, m = r_of(0.3), 0.5, 2
     roots = solve_roots(r, np.array([6.0]), order=m, eta=eta)
@@ -360,3 +383,17 @@ def test_the_compiled_expansion_is_the_plain_one():
             scale = laplace6(cols, True)[2]  # the permanent-type bound of D's terms
             assert abs(a[1] - b[1]) <= 1e-11 * (abs(a[1]) + scale)
             assert abs(a[2] - b[2]) <= 1e-11 * (abs(a[2]) + scale)
+
+
+def test_a_root_without_a_finite_resolution_bound_is_polished_with_a_bounded_move():
+    """A root whose double bound is infinite (a partial rounded to zero) gets every digit
+    double has on top of the rescue's, and may not move farther than the floor: an
+    unbounded move could land on another branch's root and be taken as this one."""
+    from pochhammer._tracer import MPMATH_MAX_SHIFT, NOISY_SHIFT_FACTOR, RESCUE_DPS, noisy_dps, noisy_shift
+
+    assert noisy_dps(math.inf) == noisy_dps(1.0) == RESCUE_DPS + 16
+    assert noisy_dps(math.nan) == RESCUE_DPS + 16
+    assert noisy_dps(1e-13) == RESCUE_DPS + 3
+    assert noisy_shift(math.inf) == noisy_shift(math.nan) == MPMATH_MAX_SHIFT
+    assert noisy_shift(math.inf, 1e-12) == 1e-12
+    assert noisy_shift(1e-5) == NOISY_SHIFT_FACTOR * 1e-5

@@ -1,0 +1,157 @@
+"""Roots just above a cutoff, where k -> 0: the solid rod's roots meet rtol there too.
+
+Near a cutoff w_c the branch is w = w_c + c x^2, so the condition number of x at fixed w,
+|w / (x dw/dx)|, grows as 1/x^2: at w / w_c - 1 = 1e-8 a double root carries errors of
+1e-9 to 1e-7, however exactly the determinant is written. Such a root must be resolved
+again (in mpmath) or flagged, never returned as converged with that error. The oracles
+are written apart from the tracer: Eq. (1) in complex mpmath (L(0,n), oracles.root_mp)
+and the flexural determinant built from the potentials (flex_oracle.det_mp).
+"""
+
+import math
+
+import mpmath
+import numpy as np
+import pytest
+from flex_oracle import det_mp
+from oracles import r_of, root_mp
+
+from pochhammer._tracer import cutoffs_dimensionless, solve_roots
+
+RTOL = 1e-12
+OFFSETS = (1e-8, 1e-6, 1e-4)
+
+
+def _flex_root_mp(m, x0, w, r, dps=50):
+    """The oracle's F(m,n) root within 1e-4 (relative) of x0 at fixed w: a sign change
+    there, refined by mpmath's bracketing Illinois iteration, then checked at 1e-30."""
+    with mpmath.workdps(dps):
+        f = lambda t: det_mp(m, t, w, r)  # noqa: E731
+        a, b = mpmath.mpf(x0) * (1 - mpmath.mpf(10) ** -4), mpmath.mpf(x0) * (1 + mpmath.mpf(10) ** -4)
+        assert f(a) * f(b) < 0, (m, x0, w)
+        x = mpmath.findroot(f, (a, b), solver="illinois", verify=False)
+        h = x * mpmath.mpf(10) ** -30
+        assert f(x - h) * f(x + h) < 0, (m, x0, w)
+        return x
+
+
+def _lowest(roots):
+    i = int(np.argmin(roots.x))
+    return roots.x[i], bool(roots.converged[i])
+
+
+@pytest.mark.parametrize("nu", [0.3, -0.5, 0.45])
+def test_l0n_roots_just_above_a_cutoff_meet_rtol(nu):
+    r = r_of(nu)
+    tested = 0
+    for wc in cutoffs_dimensionless(r, 17.0):
+        for d in OFFSETS:
+            w = wc * (1 + d)
+            x, conv = _lowest(solve_roots(r, np.array([w]), rtol=RTOL))
+            if x > 0.1:  # this cutoff's branch leaves k = 0 backwards (L(0,2)'s ZGV): not small
+                continue
+            ref = float(root_mp(x, w, r, dps=60))
+            assert conv
+            err = abs(x - ref) / ref
+            assert err <= RTOL, (nu, wc, d, x, err)
+            tested += 1
+    assert tested >= 6
+
+
+@pytest.mark.parametrize("m, nu", [(1, 0.3), (2, -0.5), (3, 0.45)])
+def test_fmn_roots_just_above_a_cutoff_meet_rtol(m, nu):
+    import pochhammer as ph
+
+    r = r_of(nu)
+    rod = ph.Rod.from_speeds(radius=1.0, density=1.0, c_p=1.0 / math.sqrt(r), c_s=1.0)
+    cuts = ph.cutoff_frequencies(rod, 4, family="flexural", order=m) * 2 * math.pi
+    tested = 0
+    for wc in cuts:
+        for d in OFFSETS:
+            w = wc * (1 + d)
+            x, conv = _lowest(solve_roots(r, np.array([w]), rtol=RTOL, order=m))
+            if x > 0.1:
+                continue
+            ref = float(_flex_root_mp(m, x, w, r))
+            assert conv
+            err = abs(x - ref) / ref
+            assert err <= RTOL, (m, nu, wc, d, x, err)
+            tested += 1
+    assert tested >= 4
+
+
+@pytest.mark.parametrize("m, nu, eta", [(0, -0.5, 0.3), (0, 0.45, 0.8), (3, 0.0, 0.4), (3, 0.3, 0.5)])
+def test_pipe_roots_just_above_a_cutoff_meet_rtol(m, nu, eta):
+    """The same for a pipe, against the Gazis determinants of pipe_oracle (L(0,n)) and
+    pipe_flex_oracle (F(m,n)), mpmath's own Bessel functions: the cases where the double
+    roots were 1e-8 (L(0,n)) and 2e-7 (F(3,n)) off at w / w_c - 1 = 1e-8, unflagged."""
+    import pipe_flex_oracle as PF
+    import pipe_oracle as PL
+
+    import pochhammer as ph
+
+    r = r_of(nu)
+    pipe = ph.Pipe.from_speeds(inner_radius=eta, outer_radius=1.0, density=1.0, c_p=1.0 / math.sqrt(r), c_s=1.0)
+    family = "flexural" if m else "longitudinal"
+    tested = 0
+    for wc in ph.cutoff_frequencies(pipe, 3, family=family, order=m) * 2 * math.pi:
+        for d in OFFSETS:
+            w = wc * (1 + d)
+            x, conv = _lowest(solve_roots(r, np.array([w]), rtol=RTOL, order=m, eta=eta))
+            if x > 0.1:
+                continue
+            ref = PF.mp_root_near(m, x, w, r, eta, dps=50) if m else PL.mp_root_near(x, w, r, eta, dps=50)
+            assert conv
+            err = abs(x - ref) / ref
+            assert err <= RTOL, (m, nu, eta, wc, d, x, err)
+            tested += 1
+    assert tested >= 3
+
+
+#: (family order m, nu, eta) of the bound's calibration check: a solid rod (eta 0) and
+#: pipes, the cases whose ratios of error to bound were the largest in the calibration
+#: (docs/method.md, "A resolution bound on every root").
+CALIBRATION = [(0, -0.5, 0.0), (1, -0.5, 0.0), (2, 0.1, 0.0), (0, 0.45, 0.8), (3, 0.3, 0.5), (3, 0.0, 0.4)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("m, nu, eta", CALIBRATION)
+def test_the_resolution_bound_is_three_times_the_double_roots_error(m, nu, eta, monkeypatch):
+    """The bound (root_noise) of the double roots themselves, taken before any rescue,
+    is at least 3x their actual error against the oracles, from f / f_c - 1 = 1e-8 to
+    1e-2 above each cutoff (where the errors grow as 1 / k^2)."""
+    import pipe_flex_oracle as PF
+    import pipe_oracle as PL
+
+    import pochhammer as ph
+    from pochhammer import _tracer as T
+
+    r = r_of(nu)
+    if eta:
+        geo = ph.Pipe.from_speeds(inner_radius=eta, outer_radius=1.0, density=1.0, c_p=1.0 / math.sqrt(r), c_s=1.0)
+    else:
+        geo = ph.Rod.from_speeds(radius=1.0, density=1.0, c_p=1.0 / math.sqrt(r), c_s=1.0)
+    family = "flexural" if m else "longitudinal"
+    real_noise = T.root_noise
+    worst = math.inf
+    for wc in ph.cutoff_frequencies(geo, 3, family=family, order=m) * 2 * math.pi:
+        for d in (1e-8, 1e-6, 1e-4, 1e-3, 1e-2):
+            w = wc * (1 + d)
+            with monkeypatch.context() as mp:  # the double roots, as the kernel left them
+                mp.setattr(T, "root_noise", lambda x, *a: np.zeros(len(x)))
+                roots = solve_roots(r, np.array([w]), order=m, eta=eta, strict=False)
+            i = int(np.argmin(roots.x))
+            x = roots.x[i]
+            if x > 1.0:
+                continue
+            if eta:
+                ref = PF.mp_root_near(m, x, w, r, eta, dps=50) if m else PL.mp_root_near(x, w, r, eta, dps=50)
+            else:
+                ref = float(_flex_root_mp(m, x, w, r)) if m else float(root_mp(x, w, r, dps=60))
+            err = abs(x - ref) / ref
+            if err > 1e-14:
+                form = T._form(r, m, eta)
+                tab = T._table(r, eta, m, w + 3.0)
+                bound = real_noise(np.array([x]), np.array([w]), r, form, tab)[0]
+                worst = min(worst, bound / err)
+    assert worst >= 3.0, worst
