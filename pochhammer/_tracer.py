@@ -819,7 +819,7 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
 
 
 def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apart,
-                        rtol, maxiter, order=0, mode=None):
+                        rtol, maxiter, order=0, mode=None, mp_dps=0):
     """Roots the double determinant cannot resolve to rtol (root_noise): near a cutoff,
     where the condition number of k grows as 1 / k^2 (a solid rod's or a pipe's); in
     thin walls (and as nu -> -1), where the rows of a pipe's two surfaces nearly
@@ -829,18 +829,20 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
     reason. A F(1,1) root (``mode`` 0) near the origin (|A|, |B| <= Z_MAX, Z_MAX_PIPE) is
     tried first on the 3x3 over w^2 or the 6x6 over w^4 (_f11_origin_root), which have
     no cancellation there (not a root near a cutoff: their resolution bounds are the
-    origin's, blind to the cutoff's)."""
+    origin's, blind to the cutoff's). With ``mp_dps`` (precision="mpmath") every such
+    root is polished in mpmath to that precision's tolerance instead (the caller's
+    polish of every root skips these), with at least the digits its bound asks for."""
     noise = root_noise(x, wq, r, form, tab)
     for i in np.flatnonzero((noise > rtol) & (x > 0.0) & ~apart):
         shift = noisy_shift(float(noise[i]))
-        if order == 1 and (mode is None or mode[i] == 0):
+        if order == 1 and (mode is None or mode[i] == 0) and not mp_dps:
             got = _f11_origin_root(r, float(wq[i]), float(x[i]), rtol, maxiter, eta, shift)
             if got is not None:
                 apart[i] = True
                 x[i], slope[i], res[i] = got
                 conv[i], reason[i] = True, ""
                 continue
-        if K.gazis_pipe_f(form):
+        if K.gazis_pipe_f(form) and not mp_dps:
             got = _thin_rescue(r, eta, order, float(x[i]), float(wq[i]), float(noise[i]), rtol)
             if got is not None:
                 apart[i] = True
@@ -848,9 +850,12 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
                 conv[i], reason[i] = True, ""
                 continue
         dps = noisy_dps(noise[i])
+        tol = 1e-3 * rtol
+        if mp_dps:  # mp_dps digits on top of those the cancellation costs
+            dps, tol = max(dps, mp_dps + dps - RESCUE_DPS), 10.0 ** (3 - mp_dps)
         curv = (newton_curvature(float(x[i]), float(wq[i]), r, form, tab)
                 if noise[i] <= ONE_STEP_NOISE else None)
-        xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=1e-3 * rtol, order=order,
+        xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=tol, order=order,
                                     max_shift=shift, eta=eta, curvature=curv)
         apart[i] = True
         if ok and ri <= max(BACKWARD_TOL, rtol):
@@ -1028,7 +1033,8 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
         if eta > 0.0:
             dps = max(dps, _f11_dps(x0, eta))
         xi, si, ok, ri = _mp_polish(x0, float(wt[i]), r, dps, int(maxiter),
-                                    tol=1e-3 * rtol, order=1, max_shift=0.2, eta=eta)
+                                    tol=10.0 ** (3 - mp_dps) if mp_dps else 1e-3 * rtol, order=1,
+                                    max_shift=0.2, eta=eta)
         ok = ok and ri <= max(BACKWARD_TOL, rtol)
         x[i], slope[i], conv[i], res[i] = xi, si, ok, ri
         if not ok:
@@ -1091,7 +1097,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     if order == 1:  # F(1,1) near the origin is solved apart, below
         apart[(mode == 0) & (w[query] < _f11_start(r, eta)[1][-1])] = True
     _polish_noisy_roots(r, eta, form, tab, w[query], x, slope, conv, res, reason, apart, rtol,
-                        int(maxiter), order, mode)
+                        int(maxiter), order, mode, int(dps) if precision == "mpmath" else 0)
     if form in K.NU0_FORMS:
         n0 = x.size
         query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,

@@ -155,3 +155,45 @@ def test_the_resolution_bound_is_three_times_the_double_roots_error(m, nu, eta, 
                 bound = real_noise(np.array([x]), np.array([w]), r, form, tab)[0]
                 worst = min(worst, bound / err)
     assert worst >= 3.0, worst
+
+
+@pytest.mark.parametrize("m, eta", [(0, 0.0), (1, 0.0), (0, 0.3)])
+def test_precision_mpmath_polishes_the_noisy_roots_to_double_rounding(m, eta):
+    """With precision="mpmath" a root the double determinant cannot resolve is polished
+    to that precision too (it had been polished to a thousandth of rtol only, 2.4e-15
+    off in the benchmark's W3), so the returned float is the oracle's rounded."""
+    import pipe_oracle as PL
+
+    r = r_of(-0.5 if eta else 0.3)
+    if eta:
+        import pochhammer as ph
+
+        pipe = ph.Pipe.from_speeds(inner_radius=eta, outer_radius=1.0, density=1.0, c_p=1.0 / math.sqrt(r), c_s=1.0)
+        wc = float(ph.cutoff_frequencies(pipe, 2, family="longitudinal")[1]) * 2 * math.pi
+    elif m:
+        wc = 2.8170609158316613  # F(1,n)'s plane-strain cutoff at nu 0.3
+    else:
+        wc = float(cutoffs_dimensionless(r, 5.0)[1])  # the dilatational cutoff near 3.98
+    for d in (1e-6, 1e-3):
+        w = wc * (1 + d)
+        x, conv = _lowest(solve_roots(r, np.array([w]), order=m, eta=eta, precision="mpmath", dps=30))
+        assert conv and x < 0.3
+        if eta:
+            ref = PL.mp_root_near(x, w, r, eta, dps=60)
+        else:
+            ref = float(_flex_root_mp(m, x, w, r, dps=60)) if m else float(root_mp(x, w, r, dps=60))
+        assert abs(x - ref) <= 2.3e-16 * ref, (m, eta, d, x, ref)
+
+
+def test_precision_mpmath_polishes_f11_near_the_origin_to_double_rounding():
+    """The same for F(1,1) near the origin, where a root above the k a the double
+    determinant is trusted from, but with a bound above rtol, was taken in double
+    precision from the 3x3 over w^2 (the benchmark's W3 at dps 20 and 30: 2.4e-15 off
+    its 40-digit reference at w = 0.07, k a = 0.30), and one below it was polished to a
+    thousandth of rtol only."""
+    r = r_of(0.3)
+    for w in (0.01, 0.05, 0.0700300300300300, 0.2):
+        roots = solve_roots(r, np.array([w]), order=1, precision="mpmath", dps=30)
+        x = roots.x[roots.mode == 1][0]
+        ref = float(_flex_root_mp(1, x, w, r, dps=60))
+        assert abs(x - ref) <= 2.3e-16 * ref, (w, x, ref)
