@@ -1026,12 +1026,14 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
                 x[i], slope[i], res[i] = got
                 continue
         noise = float(_f11_noise(r, np.array([x0]), wt[i:i + 1], eta)[0])
+        # the digits the cancellation costs, on top of RESCUE_DPS (or of mp_dps)
         if math.isfinite(noise):
-            dps = max(mp_dps, RESCUE_DPS + int(max(0.0, math.log10(noise / 1e-16))) + 5)
+            lost = int(max(0.0, math.log10(noise / 1e-16))) + 5
         else:  # its D_w rounded to zero there: no estimate, so the origin's rule alone
-            dps = max(mp_dps, _f11_dps(x0, eta))
+            lost = _f11_dps(x0, eta) - RESCUE_DPS
         if eta > 0.0:
-            dps = max(dps, _f11_dps(x0, eta))
+            lost = max(lost, _f11_dps(x0, eta) - RESCUE_DPS)
+        dps = max(RESCUE_DPS, mp_dps) + lost
         xi, si, ok, ri = _mp_polish(x0, float(wt[i]), r, dps, int(maxiter),
                                     tol=10.0 ** (3 - mp_dps) if mp_dps else 1e-3 * rtol, order=1,
                                     max_shift=0.2, eta=eta)
