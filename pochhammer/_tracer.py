@@ -818,14 +818,38 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
     return (v, -Dx / Dw, res) if res <= max(BACKWARD_TOL, rtol) else None
 
 
+@functools.lru_cache(maxsize=128)
+def _dilatational_zeros_p(r: float, w_limit: float) -> np.ndarray:
+    """The zeros p = w sqrt(r) of 2 J1(p)/p - J0(p)/r up to w_limit (read-only)."""
+    p = _cutoff_family_alpha(r, w_limit) * math.sqrt(r)
+    p.flags.writeable = False
+    return p
+
+
+def _cutoff_local_root(r, tab, x, w, noise, rtol, maxiter):
+    """A solid rod's L(0,n) root (x, w) that the bracket as it stands resolves only to
+    ``noise``, solved again in double precision on its k = 0 value plus X times its mean
+    slope (_cutoff_local). Returns (x, dw/dx, backward error) if that converges, its own
+    bound meets rtol, it stays within noisy_shift(noise) of x and its backward error is
+    at most max(BACKWARD_TOL, rtol); else None (the caller goes on to mpmath)."""
+    from ._cutoff_local import local_root
+
+    limit = 2.0 ** math.ceil(math.log2(max(2.0 * w + 8.0, 8.0)))
+    xi, si, ri, bound, ok = local_root(r, tab, x, w, rtol, maxiter, _dilatational_zeros_p(float(r), limit))
+    if ok and bound <= rtol and abs(xi - x) <= noisy_shift(noise) * x and ri <= max(BACKWARD_TOL, rtol):
+        return xi, si, ri
+    return None
+
+
 def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apart,
                         rtol, maxiter, order=0, mode=None, mp_dps=0):
     """Roots the double determinant cannot resolve to rtol (root_noise): near a cutoff,
     where the condition number of k grows as 1 / k^2 (a solid rod's or a pipe's); in
     thin walls (and as nu -> -1), where the rows of a pipe's two surfaces nearly
     cancel. They are solved again, in place:
-    a F(m,n) root of Gazis's 6x6 first on the wall's transfer matrix (_thin_rescue), then,
-    and every other, in mpmath; one that does not converge there is flagged with the
+    a solid rod's L(0,n) root first on its k = 0 value plus X times its mean slope
+    (_cutoff_local_root, double precision), a F(m,n) root of Gazis's 6x6 first on the
+    wall's transfer matrix (_thin_rescue), then, and every other, in mpmath; one that does not converge there is flagged with the
     reason. A F(1,1) root (``mode`` 0) near the origin (|A|, |B| <= Z_MAX, Z_MAX_PIPE) is
     tried first on the 3x3 over w^2 or the 6x6 over w^4 (_f11_origin_root), which have
     no cancellation there (not a root near a cutoff: their resolution bounds are the
@@ -837,6 +861,13 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
         shift = noisy_shift(float(noise[i]))
         if order == 1 and (mode is None or mode[i] == 0) and not mp_dps:
             got = _f11_origin_root(r, float(wq[i]), float(x[i]), rtol, maxiter, eta, shift)
+            if got is not None:
+                apart[i] = True
+                x[i], slope[i], res[i] = got
+                conv[i], reason[i] = True, ""
+                continue
+        if form == K.FORM_GENERAL and not mp_dps:
+            got = _cutoff_local_root(r, tab, float(x[i]), float(wq[i]), float(noise[i]), rtol, maxiter)
             if got is not None:
                 apart[i] = True
                 x[i], slope[i], res[i] = got

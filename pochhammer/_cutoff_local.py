@@ -1,0 +1,344 @@
+"""A solid rod's L(0,n) roots next to a cutoff, resolved in double precision.
+
+Near a cutoff w_c (k = 0) a branch runs as w = w_c + c x^2, and the condition number of
+x at fixed w grows as 1 / x^2: in the bracket of Eq. (1) evaluated as it stands, x^2 is
+lost in A = r w^2 - x^2 and B = w^2 - x^2, and the factor that vanishes at the cutoff
+(J1(beta a) at a shear cutoff, 2 r f1(A) - f0(A) at a dilatational one) keeps only its
+absolute accuracy (:func:`pochhammer._kernels.rod_root_noise` bounds what that costs).
+The same bracket, written exactly as
+
+    D(w, X) = D(w, 0) + X * G(w, X),        G(w, X) = int_0^1 D'(w, t X) dt,
+
+(X = x^2, D' = dD/dX at fixed w) separates the two: the k = 0 value factorises,
+D(w, 0) = B0^2 f1(B0) Q(A0) with B0 = w^2, A0 = r w^2, Q(z) = 2 r f1(z) - f0(z) (the
+cutoffs' two families, Onoe, McNiven & Mindlin 1962), and each factor is summed as a
+Taylor series about a double point z0 next to its zero, whose value there is computed
+once in mpmath: the small factor then carries its full relative accuracy, with the
+distance B0 - z0 or A0 - z0 formed exactly from the double w. G is the mean slope of
+D over [0, X], a Gauss-Legendre sum of D' from the double tables, which does not
+vanish at a (simple) cutoff, so its rounding is not amplified. A root of D there is
+resolved to a few units of the double epsilon instead of 1 / x^2 times that, without
+mpmath (a polish cost 0.4-2 ms a root).
+
+Every root solved here carries its own resolution bound (:data:`LOCAL_ULPS`); one that
+does not meet rtol by it is left to the mpmath polish.
+
+References
+----------
+Y. Onoe, H. D. McNiven, R. D. Mindlin, J. Appl. Mech. 29 (1962) 729-734 (the cutoff
+frequencies of the rod's longitudinal modes from the k = 0 factors).
+T. J. Dekker, Numer. Math. 18 (1971) 224-242 (the exact product of two doubles).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numba
+import numpy as np
+from scipy import special
+
+from ._bessel_table import table_eval
+from ._determinant import combine_ab
+
+__all__ = ["LOCAL_ULPS", "TAYLOR_RADIUS", "TAYLOR_TERMS", "GAUSS_NODES", "local_root",
+           "shear_taylor", "dilatational_taylor", "near_zero_taylor"]
+
+#: Scale of the resolution bound of a root solved here: units of the double epsilon times
+#: the first-order rounding of each part (the Taylor sums' terms; the double factors' and
+#: G's terms with every Bessel value at its envelope, which SciPy's values and so the
+#: tables meet to about eps (1 + s / 2)). Calibrated against the independent mpmath
+#: oracle's roots (Eq. (1) in complex mpmath): 600 roots within w / w_c - 1 = +-1e-10 to
+#: 1e-2 of the cutoffs of random rods, nu -0.9 to 0.49, w_c up to 200; the largest error
+#: was 0.45 of one unit (median 0.07), so 1.5 keeps the bound 3.3x above every one
+#: (tests/pochhammer/test_cutoff_local.py checks 60 more). At rtol = 1e-12 it refused 6
+#: of them (all with w_c > 40), which the mpmath polish then takes.
+LOCAL_ULPS = 1.5
+#: A factor is summed as a Taylor series about the double z0 next to its nearest zero
+#: when its argument's square root is within TAYLOR_RADIUS (radians of sqrt(z)) of
+#: sqrt(z0); farther away it keeps its relative accuracy from the double tables.
+TAYLOR_RADIUS = 0.5
+#: Terms stored per Taylor series (within TAYLOR_RADIUS, the last is below 1e-20 of the
+#: first; a sum whose last term is not below the double epsilon is refused).
+TAYLOR_TERMS = 24
+#: Gauss-Legendre nodes of G; the difference from GAUSS_CHECK_NODES nodes enters the
+#: bound as G's quadrature error.
+GAUSS_NODES = 8
+GAUSS_CHECK_NODES = 5
+#: Digits of the mpmath evaluations of the Taylor coefficients (the factor at z0 is
+#: about 1e-16 of its scale; the upward recurrence loses up to ~15 more).
+TAYLOR_DPS = 50
+
+_EPS = 2.220446049250313e-16
+_SPLIT = 134217729.0  # 2^27 + 1
+
+
+def _nodes(n):
+    t, wt = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (t + 1.0), 0.5 * wt
+
+
+_T8, _W8 = _nodes(GAUSS_NODES)
+_T5, _W5 = _nodes(GAUSS_CHECK_NODES)
+
+
+@numba.njit(cache=True)
+def _two_prod(a, b):
+    """a * b = p + e exactly (Dekker's product: no fused multiply-add needed)."""
+    p = a * b
+    t = _SPLIT * a
+    ah = t - (t - a)
+    al = a - ah
+    t = _SPLIT * b
+    bh = t - (t - b)
+    bl = b - bh
+    e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
+    return p, e
+
+
+@numba.njit(cache=True)
+def _two_sum(a, b):
+    """a + b = s + e exactly (Knuth's sum)."""
+    t = a + b
+    bb = t - a
+    return t, (a - (t - bb)) + (b - bb)
+
+
+@numba.njit(cache=True)
+def _table_at(zh, zl, tab):
+    """(f0, f1, f2) at z = zh + zl (a double-double) from the double table, to first order
+    in what the table's own argument misses: the table is evaluated at s = fl(sqrt(zh)),
+    so at z' = s^2, and z - z' is formed exactly (f_n' = -f_{n+1} / 2, and
+    f3 = (4 f2 - f1) / z). Without this, the roundings of z and of sqrt move a value by
+    eps sqrt(z) of its scale (3e-14 at s = 140)."""
+    f0, f1, f2, _ = table_eval(zh, tab)
+    if zh <= 1.0:  # (there both roundings are below an eps of the scale)
+        return f0, f1, f2
+    sq = math.sqrt(zh)
+    p, e = _two_prod(sq, sq)
+    d = ((zh - p) - e) + zl
+    f3 = (4.0 * f2 - f1) / zh
+    return f0 - 0.5 * d * f1, f1 - 0.5 * d * f2, f2 - 0.5 * d * f3
+
+
+@numba.njit(cache=True)
+def _arguments(X, w, r):
+    """A = r w^2 - X and B = w^2 - X as double-doubles (Ah, Al, Bh, Bl), from the doubles
+    X, w, r taken as exact."""
+    h, l = _two_prod(w, w)
+    h2, l2 = _two_prod(r, h)
+    l2 += r * l
+    Ah, e = _two_sum(h2, -X)
+    Bh, e2 = _two_sum(h, -X)
+    return Ah, e + l2, Bh, e2 + l
+
+
+@numba.njit(cache=True)
+def _taylor(coef, delta):
+    """(sum, sum of |terms|, |last term|) of sum_k coef[k] delta^k."""
+    s = 0.0
+    a = 0.0
+    p = 1.0
+    last = 0.0
+    for k in range(coef.shape[0]):
+        t = coef[k] * p
+        s += t
+        a += abs(t) * (k + 2)  # (each power of delta adds a rounding)
+        last = abs(t)
+        p *= delta
+    return s, a, last
+
+
+@numba.njit(cache=True)
+def _envelope(z, f0, f1, f2):
+    """(E, E / s, E / s^2), E = |J0(s)| + |J1(s)| + |J2(s)| (s = sqrt(z) >= 1, else 1)."""
+    s = max(math.sqrt(abs(z)), 1.0)
+    e = abs(f0) + s * abs(f1) + s * s * abs(f2)
+    return e, e / s, e / (s * s)
+
+
+@numba.njit(cache=True)
+def _d_prime(X, w, r, tab):
+    """(D', sum of |terms| of D') at X = x^2 and w: dD/dX at fixed w of Eq. (1)'s bracket
+    (combine_ab's D_X - D_A - D_B), from the double tables at the exact A and B
+    (:func:`_table_at`)."""
+    Ah, Al, Bh, Bl = _arguments(X, w, r)
+    f0a, f1a, f2a = _table_at(Ah, Al, tab)
+    f0b, f1b, f2b = _table_at(Bh, Bl, tab)
+    A, B = Ah, Bh
+    _, D_X, D_A, D_B = combine_ab(math.sqrt(X), w, r, f0a, f1a, f2a, f0b, f1b, f2b)
+    # The terms' sizes with each Bessel value replaced by its envelope E / s^n (E =
+    # |J0| + |J1| + |J2| of s = sqrt(z), s >= 1): the tables are accurate to a few eps
+    # of E, not of a value next to its zero (at a cutoff, f1(B) or Q(A) is).
+    a0, a1, a2 = _envelope(A, f0a, f1a, f2a)
+    b0, b1, b2 = _envelope(B, f0b, f1b, f2b)
+    BpX, BmX = abs(B + X), abs(B - X)
+    A, X = abs(A), abs(X)
+    n = (2.0 * A * a1 * b1 + 2.0 * BmX * a0 * b1 + 4.0 * A * a1 * b0
+         + 2.0 * BpX * a1 * b1 + A * BpX * a2 * b1 + 0.5 * BmX * BmX * a1 * b1
+         + 4.0 * X * a1 * b0 + 2.0 * X * A * a2 * b0
+         + 2.0 * A * a1 * b1 + A * BpX * a1 * b2 + 2.0 * BmX * a0 * b1
+         + 0.5 * BmX * BmX * a0 * b2 + 2.0 * X * A * a1 * b1)
+    # SciPy's values, and so the tables', are good to about eps (1 + s / 2) of their
+    # envelope (the argument reduction of the phase; measured up to 0.5 s eps for
+    # s <= 240), not to a few eps of it
+    n *= 1.0 + 0.25 * (math.sqrt(A) + math.sqrt(abs(B)))
+    return D_X - D_A - D_B, n
+
+
+@numba.njit(cache=True)
+def _mean_slope(X, w, r, tab, t8, w8, t5, w5):
+    """(G, its error bound / (LOCAL_ULPS eps) as a term sum, quadrature error): G = the
+    mean of D' over [0, X] at fixed w, by Gauss-Legendre."""
+    g8 = 0.0
+    n8 = 0.0
+    for i in range(t8.shape[0]):
+        d, n = _d_prime(t8[i] * X, w, r, tab)
+        g8 += w8[i] * d
+        n8 += w8[i] * n
+    g5 = 0.0
+    for i in range(t5.shape[0]):
+        g5 += w5[i] * _d_prime(t5[i] * X, w, r, tab)[0]
+    return g8, n8, abs(g8 - g5)
+
+
+@numba.njit(cache=True)
+def _factors(w, r, tab, zs, cs, zd, cd):
+    """(D(w, 0), its relative error / (LOCAL_ULPS eps), truncation ok): the k = 0 value
+    B0^2 f1(B0) Q(A0); a factor with a Taylor series (zs > 0, zd > 0) is summed about
+    its z0, the other taken from the double table."""
+    Ah, Al, Bh, Bl = _arguments(0.0, w, r)  # A0 = r w^2, B0 = w^2, exactly
+    if zs > 0.0:
+        f1b, ab, last = _taylor(cs, (Bh - zs) + Bl)
+        rel_b = ab / abs(f1b) if f1b != 0.0 else math.inf
+        ok_b = last <= _EPS * abs(f1b)
+    else:
+        f0b, f1b, f2b = _table_at(Bh, Bl, tab)
+        rel_b = (_envelope(Bh, f0b, f1b, f2b)[1] * (1.0 + 0.5 * math.sqrt(Bh)) / abs(f1b)
+                 if f1b != 0.0 else math.inf)
+        ok_b = True
+    if zd > 0.0:
+        q, aq, last = _taylor(cd, (Ah - zd) + Al)
+        rel_a = aq / abs(q) if q != 0.0 else math.inf
+        ok_a = last <= _EPS * abs(q)
+    else:
+        f0a, f1a, f2a = _table_at(Ah, Al, tab)
+        q = 2.0 * r * f1a - f0a
+        e0, e1, _ = _envelope(Ah, f0a, f1a, f2a)
+        rel_a = ((2.0 * r * e1 + e0) * (1.0 + 0.5 * math.sqrt(Ah)) / abs(q)
+                 if q != 0.0 else math.inf)
+        ok_a = True
+    B0 = Bh
+    return B0 * B0 * f1b * q, rel_b + rel_a + 4.0, ok_b and ok_a
+
+
+@numba.njit(cache=True)
+def _local_newton(x, w, r, tab, zs, cs, zd, cd, rtol, maxiter, ulps, t8, w8, t5, w5):
+    """Newton in x at fixed w on D(w, 0) + X G(w, X). Returns (x, D_x, D_w, F, bound,
+    converged): bound the root's relative resolution (see the module notes)."""
+    D0, rel0, ok = _factors(w, r, tab, zs, cs, zd, cd)
+    if not ok or not math.isfinite(D0):
+        return x, 0.0, 0.0, 0.0, math.inf, False
+    bound = math.inf
+    F = Dx = Dw = 0.0
+    for _ in range(maxiter):
+        X = x * x
+        if not (r * w * w - X > 0.0 and x > 0.0):  # (the tables' unscaled branch only)
+            return x, 0.0, 0.0, 0.0, math.inf, False
+        G, nG, qerr = _mean_slope(X, w, r, tab, t8, w8, t5, w5)
+        F = D0 + X * G
+        xa = math.sqrt(X)
+        f0a, f1a, f2a, _ = table_eval(r * w * w - X, tab)
+        f0b, f1b, f2b, _ = table_eval(w * w - X, tab)
+        _, D_X, D_A, D_B = combine_ab(xa, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
+        Dx = 2.0 * x * (D_X - D_A - D_B)
+        Dw = 2.0 * w * (r * D_A + D_B)
+        if Dx == 0.0 or not math.isfinite(F):
+            return x, Dx, Dw, F, math.inf, False
+        err = ulps * _EPS * (rel0 * abs(D0) + X * nG) + X * qerr
+        bound = err / abs(x * Dx)
+        step = F / Dx
+        x -= step
+        if abs(step) <= max(1e-3 * rtol, bound) * abs(x):
+            return x, Dx, Dw, F, bound, True
+    return x, Dx, Dw, F, bound, False
+
+
+def _mp_f_values(z0: float, top: int, dps: int = TAYLOR_DPS):
+    """f_0 .. f_top at the double z0 > 0 in mpmath (f_n(z) = J_n(s) / s^n, s^2 = z): the
+    series of :func:`pochhammer._mp_bessel.g_set` for f_0, f_1, then the recurrence
+    f_{n+1} = (2 n f_n - f_{n-1}) / z."""
+    import mpmath
+
+    from ._mp_bessel import g_set
+
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    z = ctx.mpf(z0)
+    f = list(g_set(ctx, 0, z)[:2])
+    for n in range(1, top):
+        f.append((2 * n * f[n] - f[n - 1]) / z)
+    return f, ctx
+
+
+@functools.lru_cache(maxsize=4096)
+def shear_taylor(z0: float) -> np.ndarray:
+    """Taylor coefficients in (z - z0) of f1(z) = J1(sqrt z) / sqrt z about the double
+    z0 (next to a zero j_{1,n}^2): (-1/2)^k f_{1+k}(z0) / k! (f' = -f_{+1} / 2)."""
+    f, ctx = _mp_f_values(z0, TAYLOR_TERMS + 1)
+    c = [(ctx.mpf(-0.5) ** k) * f[1 + k] / ctx.factorial(k) for k in range(TAYLOR_TERMS)]
+    out = np.array([float(v) for v in c])
+    out.flags.writeable = False
+    return out
+
+
+@functools.lru_cache(maxsize=4096)
+def dilatational_taylor(r: float, z0: float) -> np.ndarray:
+    """Taylor coefficients in (z - z0) of Q(z) = 2 r f1(z) - f0(z) about the double z0
+    (next to one of its zeros): (-1/2)^k (2 r f_{k+1}(z0) - f_k(z0)) / k!."""
+    f, ctx = _mp_f_values(z0, TAYLOR_TERMS + 1)
+    rm = ctx.mpf(r)
+    c = [(ctx.mpf(-0.5) ** k) * (2 * rm * f[k + 1] - f[k]) / ctx.factorial(k) for k in range(TAYLOR_TERMS)]
+    out = np.array([float(v) for v in c])
+    out.flags.writeable = False
+    return out
+
+
+@functools.lru_cache(maxsize=256)
+def _shear_zeros(count: int) -> np.ndarray:
+    return special.jn_zeros(1, count)
+
+
+def near_zero_taylor(r: float, w: float, dil_zeros_p: np.ndarray):
+    """(zs, cs, zd, cd) for w: each factor's z0 and Taylor coefficients if sqrt of its
+    argument (w for f1(w^2), w sqrt(r) for Q(r w^2)) is within TAYLOR_RADIUS of a zero
+    (z0 = 0.0 and no coefficients otherwise). ``dil_zeros_p``: Q's zeros in p = sqrt(z)
+    (sorted)."""
+    empty = np.zeros(1)
+    zs, cs, zd, cd = 0.0, empty, 0.0, empty
+    js = _shear_zeros(2 ** math.ceil(math.log2(w / math.pi + 3.0)))  # (a few sizes cached)
+    j = js[int(np.argmin(np.abs(js - w)))]
+    if abs(w - j) <= TAYLOR_RADIUS:
+        zs = float(j * j)
+        cs = shear_taylor(zs)
+    p = w * math.sqrt(r)
+    if dil_zeros_p.size:
+        pd = dil_zeros_p[int(np.argmin(np.abs(dil_zeros_p - p)))]
+        if abs(p - pd) <= TAYLOR_RADIUS:
+            zd = float(pd * pd)
+            cd = dilatational_taylor(float(r), zd)
+    return zs, cs, zd, cd
+
+
+def local_root(r: float, tab, x0: float, w: float, rtol: float, maxiter: int, dil_zeros_p: np.ndarray,
+               ulps: float = LOCAL_ULPS):
+    """The L(0,n) root of a solid rod (r != 1/2) next to x0 at fixed w, on
+    D(w, 0) + X G(w, X). Returns (x, dw/dx, backward error, bound, converged)."""
+    zs, cs, zd, cd = near_zero_taylor(r, w, dil_zeros_p)
+    x, Dx, Dw, F, bound, ok = _local_newton(float(x0), float(w), float(r), tab, zs, cs, zd, cd,
+                                            float(rtol), int(maxiter), float(ulps), _T8, _W8, _T5, _W5)
+    den = abs(x * Dx) + abs(w * Dw)
+    res = abs(F) / den if den > 0.0 else math.inf
+    slope = -Dx / Dw if Dw != 0.0 else math.nan
+    return x, slope, res, bound, bool(ok and math.isfinite(slope))
