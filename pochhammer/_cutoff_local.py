@@ -68,7 +68,7 @@ GAUSS_NODES = 8
 GAUSS_CHECK_NODES = 5
 #: Digits of the mpmath evaluations of the Taylor coefficients (the factor at z0 is
 #: about 1e-16 of its scale; the upward recurrence loses up to ~15 more).
-TAYLOR_DPS = 50
+TAYLOR_DPS = 40
 
 _EPS = 2.220446049250313e-16
 _SPLIT = 134217729.0  # 2^27 + 1
@@ -269,12 +269,10 @@ def _mp_f_values(z0: float, top: int, dps: int = TAYLOR_DPS):
     """f_0 .. f_top at the double z0 > 0 in mpmath (f_n(z) = J_n(s) / s^n, s^2 = z): the
     series of :func:`pochhammer._mp_bessel.g_set` for f_0, f_1, then the recurrence
     f_{n+1} = (2 n f_n - f_{n-1}) / z."""
-    import mpmath
-
     from ._mp_bessel import g_set
+    from ._tracer import _mp_context  # (this thread's own: making a context costs 5 ms)
 
-    ctx = mpmath.MPContext()
-    ctx.dps = dps
+    ctx = _mp_context(dps)
     z = ctx.mpf(z0)
     f = list(g_set(ctx, 0, z)[:2])
     for n in range(1, top):
@@ -282,15 +280,24 @@ def _mp_f_values(z0: float, top: int, dps: int = TAYLOR_DPS):
     return f, ctx
 
 
+def _coefficients(ctx, d):
+    """The doubles (-1/2)^k d[k] / k! (read-only): d[k] the k-th function of the ladder
+    f_n' = -f_{n+1} / 2."""
+    out = np.empty(len(d))
+    t = ctx.mpf(1)
+    for k, v in enumerate(d):
+        out[k] = float(t * v)
+        t = t / (-2 * (k + 1))
+    out.flags.writeable = False
+    return out
+
+
 @functools.lru_cache(maxsize=4096)
 def shear_taylor(z0: float) -> np.ndarray:
     """Taylor coefficients in (z - z0) of f1(z) = J1(sqrt z) / sqrt z about the double
     z0 (next to a zero j_{1,n}^2): (-1/2)^k f_{1+k}(z0) / k! (f' = -f_{+1} / 2)."""
     f, ctx = _mp_f_values(z0, TAYLOR_TERMS + 1)
-    c = [(ctx.mpf(-0.5) ** k) * f[1 + k] / ctx.factorial(k) for k in range(TAYLOR_TERMS)]
-    out = np.array([float(v) for v in c])
-    out.flags.writeable = False
-    return out
+    return _coefficients(ctx, [f[1 + k] for k in range(TAYLOR_TERMS)])
 
 
 @functools.lru_cache(maxsize=4096)
@@ -298,11 +305,8 @@ def dilatational_taylor(r: float, z0: float) -> np.ndarray:
     """Taylor coefficients in (z - z0) of Q(z) = 2 r f1(z) - f0(z) about the double z0
     (next to one of its zeros): (-1/2)^k (2 r f_{k+1}(z0) - f_k(z0)) / k!."""
     f, ctx = _mp_f_values(z0, TAYLOR_TERMS + 1)
-    rm = ctx.mpf(r)
-    c = [(ctx.mpf(-0.5) ** k) * (2 * rm * f[k + 1] - f[k]) / ctx.factorial(k) for k in range(TAYLOR_TERMS)]
-    out = np.array([float(v) for v in c])
-    out.flags.writeable = False
-    return out
+    rm2 = 2 * ctx.mpf(r)
+    return _coefficients(ctx, [rm2 * f[k + 1] - f[k] for k in range(TAYLOR_TERMS)])
 
 
 @functools.lru_cache(maxsize=256)
