@@ -1,4 +1,4 @@
-"""A solid rod's L(0,n) roots next to a cutoff, resolved in double precision.
+"""A solid rod's L(0,n) and F(m,n) roots next to a cutoff, resolved in double precision.
 
 Near a cutoff w_c (k = 0) a branch runs as w = w_c + c x^2, and the condition number of
 x at fixed w grows as 1 / x^2: in the bracket of Eq. (1) evaluated as it stands, x^2 is
@@ -20,8 +20,13 @@ vanish at a (simple) cutoff, so its rounding is not amplified. A root of D there
 resolved to a few units of the double epsilon instead of 1 / x^2 times that, without
 mpmath (a polish cost 0.4-2 ms a root).
 
-Every root solved here carries its own resolution bound (:data:`LOCAL_ULPS`); one that
-does not meet rtol by it is left to the mpmath polish.
+F(m,n) is the same with the 3x3's determinant (pochhammer._flexural): its k = 0 value
+-M32 (M11 M23 - M13 M21), the axial shear factor J_m'(beta a) times the plane-strain one,
+is computed once in mpmath (:func:`mp_flexural_k0`, 0.3 ms against 0.4-0.6 ms for a
+polish), and G from the tables as for L(0,n).
+
+Every root solved here carries its own resolution bound (:data:`LOCAL_ULPS`,
+:data:`LOCAL_F_ULPS`); one that does not meet rtol by it is left to the mpmath polish.
 
 References
 ----------
@@ -41,9 +46,11 @@ from scipy import special
 
 from ._bessel_table import table_eval
 from ._determinant import combine_ab
+from ._flexural import combine_flexural_ab
+from ._kernels import FORM_FLEXURAL, FORM_GENERAL, det_rod
 
-__all__ = ["LOCAL_ULPS", "TAYLOR_RADIUS", "TAYLOR_TERMS", "GAUSS_NODES", "local_root",
-           "shear_taylor", "dilatational_taylor", "near_zero_taylor"]
+__all__ = ["LOCAL_ULPS", "LOCAL_F_ULPS", "TAYLOR_RADIUS", "TAYLOR_TERMS", "GAUSS_NODES", "local_root",
+           "shear_taylor", "dilatational_taylor", "near_zero_taylor", "mp_flexural_k0"]
 
 #: Scale of the resolution bound of a root solved here: units of the double epsilon times
 #: the first-order rounding of each part (the Taylor sums' terms; the double factors' and
@@ -55,6 +62,13 @@ __all__ = ["LOCAL_ULPS", "TAYLOR_RADIUS", "TAYLOR_TERMS", "GAUSS_NODES", "local_
 #: (tests/pochhammer/test_cutoff_local.py checks 60 more). At rtol = 1e-12 it refused 6
 #: of them (all with w_c > 40), which the mpmath polish then takes.
 LOCAL_ULPS = 1.5
+#: ... and of a F(m,n) root's (D(w, 0) in mpmath; G's terms bounded through the entries,
+#: cofactors and entry derivatives, each in absolute value, which counts most roundings
+#: several times over): on 400 roots (m = 1, 2, 3, 5, 8, nu -0.9 to 0.49, cutoffs below
+#: w = 60, w / w_c - 1 = +-1e-10 to 1e-2) against the flexural oracle built from the
+#: potentials, the largest error was 0.19 of one unit (median 0.02), so 0.6 keeps the
+#: bound 3.2x above every one. At rtol = 1e-12 it refused 14 % of them (to mpmath).
+LOCAL_F_ULPS = 0.6
 #: A factor is summed as a Taylor series about the double z0 next to its nearest zero
 #: when its argument's square root is within TAYLOR_RADIUS (radians of sqrt(z)) of
 #: sqrt(z0); farther away it keeps its relative accuracy from the double tables.
@@ -106,19 +120,20 @@ def _two_sum(a, b):
 
 
 @numba.njit(cache=True)
-def _table_at(zh, zl, tab):
-    """(f0, f1, f2) at z = zh + zl (a double-double) from the double table, to first order
-    in what the table's own argument misses: the table is evaluated at s = fl(sqrt(zh)),
-    so at z' = s^2, and z - z' is formed exactly (f_n' = -f_{n+1} / 2, and
-    f3 = (4 f2 - f1) / z). Without this, the roundings of z and of sqrt move a value by
-    eps sqrt(z) of its scale (3e-14 at s = 140)."""
+def _table_at(zh, zl, tab, m):
+    """(g_m, g_{m+1}, g_{m+2}) at z = zh + zl (a double-double) from the double table of
+    order m, to first order in what the table's own argument misses: the table is
+    evaluated at s = fl(sqrt(zh)), so at z' = s^2, and z - z' is formed exactly
+    (g_n' = -g_{n+1} / 2, and g_{m+3} = (2 (m + 2) g_{m+2} - g_{m+1}) / z). Without this,
+    the roundings of z and of sqrt move a value by eps sqrt(z) of its scale (3e-14 at
+    s = 140)."""
     f0, f1, f2, _ = table_eval(zh, tab)
     if zh <= 1.0:  # (there both roundings are below an eps of the scale)
         return f0, f1, f2
     sq = math.sqrt(zh)
     p, e = _two_prod(sq, sq)
     d = ((zh - p) - e) + zl
-    f3 = (4.0 * f2 - f1) / zh
+    f3 = (2.0 * (m + 2.0) * f2 - f1) / zh
     return f0 - 0.5 * d * f1, f1 - 0.5 * d * f2, f2 - 0.5 * d * f3
 
 
@@ -126,12 +141,12 @@ def _table_at(zh, zl, tab):
 def _arguments(X, w, r):
     """A = r w^2 - X and B = w^2 - X as double-doubles (Ah, Al, Bh, Bl), from the doubles
     X, w, r taken as exact."""
-    h, l = _two_prod(w, w)
+    h, lo = _two_prod(w, w)
     h2, l2 = _two_prod(r, h)
-    l2 += r * l
+    l2 += r * lo
     Ah, e = _two_sum(h2, -X)
     Bh, e2 = _two_sum(h, -X)
-    return Ah, e + l2, Bh, e2 + l
+    return Ah, e + l2, Bh, e2 + lo
 
 
 @numba.njit(cache=True)
@@ -151,55 +166,105 @@ def _taylor(coef, delta):
 
 
 @numba.njit(cache=True)
-def _envelope(z, f0, f1, f2):
-    """(E, E / s, E / s^2), E = |J0(s)| + |J1(s)| + |J2(s)| (s = sqrt(z) >= 1, else 1)."""
+def _envelope(z, m, g0, g1, g2):
+    """Upper bounds (e0, e1, e2) of what the tables' g_m, g_{m+1}, g_{m+2} at z are good
+    to a few eps of: E / s^(m+k), E = |J_m(s)| + |J_{m+1}(s)| + |J_{m+2}(s)| (s = sqrt(z),
+    at least 1), and at least |g_{m+k}| (below s = m, where J_m has no zeros)."""
     s = max(math.sqrt(abs(z)), 1.0)
-    e = abs(f0) + s * abs(f1) + s * s * abs(f2)
-    return e, e / s, e / (s * s)
+    sm = s ** m
+    e = sm * (abs(g0) + s * abs(g1) + s * s * abs(g2))
+    return max(e / sm, abs(g0)), max(e / (sm * s), abs(g1)), max(e / (sm * s * s), abs(g2))
 
 
 @numba.njit(cache=True)
-def _d_prime(X, w, r, tab):
-    """(D', sum of |terms| of D') at X = x^2 and w: dD/dX at fixed w of Eq. (1)'s bracket
-    (combine_ab's D_X - D_A - D_B), from the double tables at the exact A and B
-    (:func:`_table_at`)."""
-    Ah, Al, Bh, Bl = _arguments(X, w, r)
-    f0a, f1a, f2a = _table_at(Ah, Al, tab)
-    f0b, f1b, f2b = _table_at(Bh, Bl, tab)
-    A, B = Ah, Bh
-    _, D_X, D_A, D_B = combine_ab(math.sqrt(X), w, r, f0a, f1a, f2a, f0b, f1b, f2b)
-    # The terms' sizes with each Bessel value replaced by its envelope E / s^n (E =
-    # |J0| + |J1| + |J2| of s = sqrt(z), s >= 1): the tables are accurate to a few eps
-    # of E, not of a value next to its zero (at a cutoff, f1(B) or Q(A) is).
-    a0, a1, a2 = _envelope(A, f0a, f1a, f2a)
-    b0, b1, b2 = _envelope(B, f0b, f1b, f2b)
+def _n_longitudinal(X, A, B, a0, a1, a2, b0, b1, b2):
+    """The terms of D' = D_X - D_A - D_B (combine_ab) in absolute value, each Bessel value
+    at its envelope."""
     BpX, BmX = abs(B + X), abs(B - X)
     A, X = abs(A), abs(X)
-    n = (2.0 * A * a1 * b1 + 2.0 * BmX * a0 * b1 + 4.0 * A * a1 * b0
-         + 2.0 * BpX * a1 * b1 + A * BpX * a2 * b1 + 0.5 * BmX * BmX * a1 * b1
-         + 4.0 * X * a1 * b0 + 2.0 * X * A * a2 * b0
-         + 2.0 * A * a1 * b1 + A * BpX * a1 * b2 + 2.0 * BmX * a0 * b1
-         + 0.5 * BmX * BmX * a0 * b2 + 2.0 * X * A * a1 * b1)
+    return (2.0 * A * a1 * b1 + 2.0 * BmX * a0 * b1 + 4.0 * A * a1 * b0
+            + 2.0 * BpX * a1 * b1 + A * BpX * a2 * b1 + 0.5 * BmX * BmX * a1 * b1
+            + 4.0 * X * a1 * b0 + 2.0 * X * A * a2 * b0
+            + 2.0 * A * a1 * b1 + A * BpX * a1 * b2 + 2.0 * BmX * a0 * b1
+            + 0.5 * BmX * BmX * a0 * b2 + 2.0 * X * A * a1 * b1)
+
+
+@numba.njit(cache=True)
+def _n_flexural(x, X, A, B, m, a0, a1, a2, b0, b1, b2):
+    """sum_ij |C_ij| |dE_ij|: D' = sum_ij c_ij de_ij / dX (Jacobi's formula, as
+    combine_flexural_ab) with each entry, cofactor and entry derivative bounded by its
+    terms in absolute value (Bessel values at their envelopes): what one unit of rounding
+    of every value changes D' by, to first order (the cofactors' own rounding is of the
+    same size and goes into LOCAL_ULPS)."""
+    A, B = abs(A), abs(B)
+    XmB = abs(X - B)
+    mm = m * (m - 1.0)
+    # the entries (flexural_entries)
+    E11 = XmB * a0 + 2.0 * mm * a0 + 2.0 * A * a1
+    E12 = x * (B * b2 + b0)
+    E13 = 2.0 * m * ((m - 1.0) * b0 + B * b1)
+    E21 = 2.0 * m * ((m - 1.0) * a0 + A * a1)
+    E22 = x * B * b2
+    E23 = 2.0 * mm * b0 + 2.0 * B * b1 + B * b0
+    E31 = 2.0 * x * (m * a0 + A * a1)
+    E32 = m * b0 + XmB * b1
+    E33 = m * x * b0
+    # their derivatives in X at fixed w: e_x / (2 x) - e_A - e_B (combine_flexural_ab)
+    d11 = 2.0 * a0 + 0.5 * XmB * a1 + mm * a1 + 2.0 * a1 + A * a2
+    d12 = (B * b2 + b0) / (2.0 * x) + x * ((m + 1.0) * b2 + b1)
+    d13 = 2.0 * m * (0.5 * (m - 1.0) * b1 + b1 + 0.5 * B * b2)
+    d21 = 2.0 * m * (0.5 * (m - 1.0) * a1 + a1 + 0.5 * A * a2)
+    d22 = B * b2 / (2.0 * x) + x * ((m + 1.0) * b2 + 0.5 * b1)
+    d23 = mm * b1 + 2.0 * b1 + B * b2 + b0 + 0.5 * B * b1
+    d31 = (m * a0 + A * a1) / x + 2.0 * x * (0.5 * m * a1 + a1 + 0.5 * A * a2)
+    d32 = 2.0 * b1 + 0.5 * m * b1 + 0.5 * XmB * b2
+    d33 = m * b0 / (2.0 * x) + 0.5 * m * x * b1
+    return ((E22 * E33 + E23 * E32) * d11 + (E21 * E33 + E23 * E31) * d12 + (E21 * E32 + E22 * E31) * d13
+            + (E12 * E33 + E13 * E32) * d21 + (E11 * E33 + E13 * E31) * d22 + (E11 * E32 + E12 * E31) * d23
+            + (E12 * E23 + E13 * E22) * d31 + (E11 * E23 + E13 * E21) * d32 + (E11 * E22 + E12 * E21) * d33)
+
+
+@numba.njit(cache=True)
+def _d_prime(X, w, r, m, tab):
+    """(D', its rounding bound / eps) at X = x^2 and w: dD/dX at fixed w of the rod's
+    bracket of Eq. (1) (m = 0: combine_ab's D_X - D_A - D_B) or of its F(m,n) matrix
+    (combine_flexural_ab's D_x / (2 x) - D_A - D_B), from the double tables at the exact
+    A and B (:func:`_table_at`). The bound takes each Bessel value at its envelope (the
+    tables are accurate to a few eps of that, not of a value next to its zero, which at a
+    cutoff f1(B), Q(A) or J_m'(B) is)."""
+    Ah, Al, Bh, Bl = _arguments(X, w, r)
+    ga0, ga1, ga2 = _table_at(Ah, Al, tab, m)
+    gb0, gb1, gb2 = _table_at(Bh, Bl, tab, m)
+    x = math.sqrt(X)
+    a0, a1, a2 = _envelope(Ah, m, ga0, ga1, ga2)
+    b0, b1, b2 = _envelope(Bh, m, gb0, gb1, gb2)
+    if m == 0:
+        _, D_X, D_A, D_B = combine_ab(x, w, r, ga0, ga1, ga2, gb0, gb1, gb2)
+        d = D_X - D_A - D_B
+        n = _n_longitudinal(X, Ah, Bh, a0, a1, a2, b0, b1, b2)
+    else:
+        _, Dx_ab, D_A, D_B = combine_flexural_ab(x, w, r, float(m), ga0, ga1, ga2, gb0, gb1, gb2)
+        d = Dx_ab / (2.0 * x) - D_A - D_B
+        n = _n_flexural(x, X, Ah, Bh, float(m), a0, a1, a2, b0, b1, b2)
     # SciPy's values, and so the tables', are good to about eps (1 + s / 2) of their
     # envelope (the argument reduction of the phase; measured up to 0.5 s eps for
     # s <= 240), not to a few eps of it
-    n *= 1.0 + 0.25 * (math.sqrt(A) + math.sqrt(abs(B)))
-    return D_X - D_A - D_B, n
+    return d, n * (1.0 + 0.25 * (math.sqrt(abs(Ah)) + math.sqrt(abs(Bh))))
 
 
 @numba.njit(cache=True)
-def _mean_slope(X, w, r, tab, t8, w8, t5, w5):
+def _mean_slope(X, w, r, m, tab, t8, w8, t5, w5):
     """(G, its error bound / (LOCAL_ULPS eps) as a term sum, quadrature error): G = the
     mean of D' over [0, X] at fixed w, by Gauss-Legendre."""
     g8 = 0.0
     n8 = 0.0
     for i in range(t8.shape[0]):
-        d, n = _d_prime(t8[i] * X, w, r, tab)
+        d, n = _d_prime(t8[i] * X, w, r, m, tab)
         g8 += w8[i] * d
         n8 += w8[i] * n
     g5 = 0.0
     for i in range(t5.shape[0]):
-        g5 += w5[i] * _d_prime(t5[i] * X, w, r, tab)[0]
+        g5 += w5[i] * _d_prime(t5[i] * X, w, r, m, tab)[0]
     return g8, n8, abs(g8 - g5)
 
 
@@ -214,8 +279,8 @@ def _factors(w, r, tab, zs, cs, zd, cd):
         rel_b = ab / abs(f1b) if f1b != 0.0 else math.inf
         ok_b = last <= _EPS * abs(f1b)
     else:
-        f0b, f1b, f2b = _table_at(Bh, Bl, tab)
-        rel_b = (_envelope(Bh, f0b, f1b, f2b)[1] * (1.0 + 0.5 * math.sqrt(Bh)) / abs(f1b)
+        f0b, f1b, f2b = _table_at(Bh, Bl, tab, 0)
+        rel_b = (_envelope(Bh, 0, f0b, f1b, f2b)[1] * (1.0 + 0.5 * math.sqrt(Bh)) / abs(f1b)
                  if f1b != 0.0 else math.inf)
         ok_b = True
     if zd > 0.0:
@@ -223,9 +288,9 @@ def _factors(w, r, tab, zs, cs, zd, cd):
         rel_a = aq / abs(q) if q != 0.0 else math.inf
         ok_a = last <= _EPS * abs(q)
     else:
-        f0a, f1a, f2a = _table_at(Ah, Al, tab)
+        f0a, f1a, f2a = _table_at(Ah, Al, tab, 0)
         q = 2.0 * r * f1a - f0a
-        e0, e1, _ = _envelope(Ah, f0a, f1a, f2a)
+        e0, e1, _ = _envelope(Ah, 0, f0a, f1a, f2a)
         rel_a = ((2.0 * r * e1 + e0) * (1.0 + 0.5 * math.sqrt(Ah)) / abs(q)
                  if q != 0.0 else math.inf)
         ok_a = True
@@ -234,26 +299,19 @@ def _factors(w, r, tab, zs, cs, zd, cd):
 
 
 @numba.njit(cache=True)
-def _local_newton(x, w, r, tab, zs, cs, zd, cd, rtol, maxiter, ulps, t8, w8, t5, w5):
-    """Newton in x at fixed w on D(w, 0) + X G(w, X). Returns (x, D_x, D_w, F, bound,
-    converged): bound the root's relative resolution (see the module notes)."""
-    D0, rel0, ok = _factors(w, r, tab, zs, cs, zd, cd)
-    if not ok or not math.isfinite(D0):
-        return x, 0.0, 0.0, 0.0, math.inf, False
+def _local_newton(x, w, r, m, form, tab, D0, rel0, rtol, maxiter, ulps, t8, w8, t5, w5):
+    """Newton in x at fixed w on D(w, 0) + X G(w, X), D(w, 0) = ``D0`` known to ``rel0``
+    eps (relative). Returns (x, D_x, D_w, F, bound, converged): bound the root's relative
+    resolution (see the module notes)."""
     bound = math.inf
     F = Dx = Dw = 0.0
     for _ in range(maxiter):
         X = x * x
         if not (r * w * w - X > 0.0 and x > 0.0):  # (the tables' unscaled branch only)
             return x, 0.0, 0.0, 0.0, math.inf, False
-        G, nG, qerr = _mean_slope(X, w, r, tab, t8, w8, t5, w5)
+        G, nG, qerr = _mean_slope(X, w, r, m, tab, t8, w8, t5, w5)
         F = D0 + X * G
-        xa = math.sqrt(X)
-        f0a, f1a, f2a, _ = table_eval(r * w * w - X, tab)
-        f0b, f1b, f2b, _ = table_eval(w * w - X, tab)
-        _, D_X, D_A, D_B = combine_ab(xa, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
-        Dx = 2.0 * x * (D_X - D_A - D_B)
-        Dw = 2.0 * w * (r * D_A + D_B)
+        _, Dx, Dw = det_rod(x, w, r, form, tab)
         if Dx == 0.0 or not math.isfinite(F):
             return x, Dx, Dw, F, math.inf, False
         err = ulps * _EPS * (rel0 * abs(D0) + X * nG) + X * qerr
@@ -335,12 +393,46 @@ def near_zero_taylor(r: float, w: float, dil_zeros_p: np.ndarray):
     return zs, cs, zd, cd
 
 
+def mp_flexural_k0(r: float, w: float, m: int, dps: int | None = None) -> float:
+    """The F(m,n) matrix's determinant at k = 0 (flexural_entries), in mpmath at
+    ``dps`` (default D0_DPS) digits: there rows and columns decouple, and it is
+    -e32 (e11 e23 - e13 e21), the axial shear factor times the plane-strain one."""
+    from ._flexural import flexural_entries, mp_g_set
+    from ._tracer import _mp_context
+
+    ctx = _mp_context(D0_DPS if dps is None else dps)
+    wm, rm = ctx.mpf(w), ctx.mpf(r)
+    ga0, ga1, _ = mp_g_set(ctx, rm * wm * wm, m)
+    gb0, gb1, gb2 = mp_g_set(ctx, wm * wm, m)
+    e11, _, e13, e21, _, e23, _, e32, _ = flexural_entries(ctx.mpf(0), wm, rm, m, ga0, ga1, gb0, gb1, gb2)
+    return float(-e32 * (e11 * e23 - e13 * e21))
+
+
+#: Digits of a F(m,n) root's k = 0 value D(w, 0) in mpmath (next to a cutoff it is
+#: small: its factors' cancellation costs at most the 16 digits of w).
+D0_DPS = 40
+
+
 def local_root(r: float, tab, x0: float, w: float, rtol: float, maxiter: int, dil_zeros_p: np.ndarray,
-               ulps: float = LOCAL_ULPS):
-    """The L(0,n) root of a solid rod (r != 1/2) next to x0 at fixed w, on
-    D(w, 0) + X G(w, X). Returns (x, dw/dx, backward error, bound, converged)."""
-    zs, cs, zd, cd = near_zero_taylor(r, w, dil_zeros_p)
-    x, Dx, Dw, F, bound, ok = _local_newton(float(x0), float(w), float(r), tab, zs, cs, zd, cd,
+               ulps: float | None = None, order: int = 0):
+    """The root of a solid rod next to x0 at fixed w, on D(w, 0) + X G(w, X): L(0,n)
+    (``order`` 0, r != 1/2), with D(w, 0) from its factors' Taylor series, or F(order,n)
+    with D(w, 0) in mpmath (``D0_DPS`` digits, once). ``tab``: the order's table.
+    ``ulps``: the bound's scale (default LOCAL_ULPS, LOCAL_F_ULPS).
+    Returns (x, dw/dx, backward error, bound, converged)."""
+    w = float(w)
+    if ulps is None:
+        ulps = LOCAL_ULPS if order == 0 else LOCAL_F_ULPS
+    if order == 0:
+        zs, cs, zd, cd = near_zero_taylor(r, w, dil_zeros_p)
+        D0, rel0, ok = _factors(w, float(r), tab, zs, cs, zd, cd)
+        form = FORM_GENERAL
+    else:
+        D0, rel0, ok = mp_flexural_k0(r, w, int(order)), 4.0, True
+        form = FORM_FLEXURAL + int(order)
+    if not ok or not math.isfinite(D0):
+        return float(x0), math.nan, math.inf, math.inf, False
+    x, Dx, Dw, F, bound, ok = _local_newton(float(x0), w, float(r), int(order), form, tab, D0, rel0,
                                             float(rtol), int(maxiter), float(ulps), _T8, _W8, _T5, _W5)
     den = abs(x * Dx) + abs(w * Dw)
     res = abs(F) / den if den > 0.0 else math.inf

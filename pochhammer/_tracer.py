@@ -826,16 +826,18 @@ def _dilatational_zeros_p(r: float, w_limit: float) -> np.ndarray:
     return p
 
 
-def _cutoff_local_root(r, tab, x, w, noise, rtol, maxiter):
-    """A solid rod's L(0,n) root (x, w) that the bracket as it stands resolves only to
-    ``noise``, solved again in double precision on its k = 0 value plus X times its mean
-    slope (_cutoff_local). Returns (x, dw/dx, backward error) if that converges, its own
-    bound meets rtol, it stays within noisy_shift(noise) of x and its backward error is
-    at most max(BACKWARD_TOL, rtol); else None (the caller goes on to mpmath)."""
+def _cutoff_local_root(r, tab, x, w, noise, rtol, maxiter, order=0):
+    """A solid rod's L(0,n) or F(order,n) root (x, w) that its determinant as it stands
+    resolves only to ``noise``, solved again on its k = 0 value plus X times its mean
+    slope (_cutoff_local: in double precision, but for a F(m,n) root's k = 0 value, once
+    in mpmath). Returns (x, dw/dx, backward error) if that converges, its own bound meets
+    rtol, it stays within noisy_shift(noise) of x and its backward error is at most
+    max(BACKWARD_TOL, rtol); else None (the caller goes on to mpmath)."""
     from ._cutoff_local import local_root
 
     limit = 2.0 ** math.ceil(math.log2(max(2.0 * w + 8.0, 8.0)))
-    xi, si, ri, bound, ok = local_root(r, tab, x, w, rtol, maxiter, _dilatational_zeros_p(float(r), limit))
+    zeros = _dilatational_zeros_p(float(r), limit) if order == 0 else np.empty(0)
+    xi, si, ri, bound, ok = local_root(r, tab, x, w, rtol, maxiter, zeros, order=order)
     if ok and bound <= rtol and abs(xi - x) <= noisy_shift(noise) * x and ri <= max(BACKWARD_TOL, rtol):
         return xi, si, ri
     return None
@@ -846,14 +848,14 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
     """Roots the double determinant cannot resolve to rtol (root_noise): near a cutoff,
     where the condition number of k grows as 1 / k^2 (a solid rod's or a pipe's); in
     thin walls (and as nu -> -1), where the rows of a pipe's two surfaces nearly
-    cancel. They are solved again, in place:
-    a solid rod's L(0,n) root first on its k = 0 value plus X times its mean slope
-    (_cutoff_local_root, double precision), a F(m,n) root of Gazis's 6x6 first on the
-    wall's transfer matrix (_thin_rescue), then, and every other, in mpmath; one that does not converge there is flagged with the
-    reason. A F(1,1) root (``mode`` 0) near the origin (|A|, |B| <= Z_MAX, Z_MAX_PIPE) is
-    tried first on the 3x3 over w^2 or the 6x6 over w^4 (_f11_origin_root), which have
-    no cancellation there (not a root near a cutoff: their resolution bounds are the
-    origin's, blind to the cutoff's). With ``mp_dps`` (precision="mpmath") every such
+    cancel. They are solved again, in place, by the first of these that resolves them:
+    a F(1,1) root (``mode`` 0) near the origin (|A|, |B| <= Z_MAX, Z_MAX_PIPE) on the
+    3x3 over w^2 or the 6x6 over w^4 (_f11_origin_root), which have no cancellation there
+    (not a root near a cutoff: their resolution bounds are the origin's, blind to the
+    cutoff's); a solid rod's root on its k = 0 value plus X times its mean slope
+    (_cutoff_local_root, double precision); a pipe's F(m,n) root of Gazis's 6x6 on the
+    wall's transfer matrix (_thin_rescue); then mpmath. One that does not converge there
+    is flagged with the reason. With ``mp_dps`` (precision="mpmath") every such
     root is polished in mpmath to that precision's tolerance instead (the caller's
     polish of every root skips these), with at least the digits its bound asks for."""
     noise = root_noise(x, wq, r, form, tab)
@@ -866,8 +868,8 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
                 x[i], slope[i], res[i] = got
                 conv[i], reason[i] = True, ""
                 continue
-        if form == K.FORM_GENERAL and not mp_dps:
-            got = _cutoff_local_root(r, tab, float(x[i]), float(wq[i]), float(noise[i]), rtol, maxiter)
+        if K.rod_form(form) and form != K.FORM_NU0 and not mp_dps:
+            got = _cutoff_local_root(r, tab, float(x[i]), float(wq[i]), float(noise[i]), rtol, maxiter, order)
             if got is not None:
                 apart[i] = True
                 x[i], slope[i], res[i] = got

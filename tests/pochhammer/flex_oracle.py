@@ -127,3 +127,17 @@ def count_w_at_x(m, r, x, w_max, points=40_000):
     ws = ws[np.abs(ws - x) > 1e-7 * x]
     d = np.sign(det_scan(m, np.full(ws.shape, x), ws, r))
     return int(np.sum(d[:-1] * d[1:] < 0))
+
+
+def root_near(m, x0, w, r, dps=50):
+    """The oracle's F(m,n) root within 1e-4 (relative) of x0 at fixed w: a sign change
+    there, refined by mpmath's bracketing Illinois iteration, then checked at 1e-30
+    (an AssertionError if either check fails)."""
+    with mpmath.workdps(dps):
+        f = lambda t: det_mp(m, t, w, r)  # noqa: E731
+        a, b = mpmath.mpf(x0) * (1 - mpmath.mpf(10) ** -4), mpmath.mpf(x0) * (1 + mpmath.mpf(10) ** -4)
+        assert f(a) * f(b) < 0, (m, x0, w)
+        x = mpmath.findroot(f, (a, b), solver="illinois", verify=False)
+        h = x * mpmath.mpf(10) ** -30
+        assert f(x - h) * f(x + h) < 0, (m, x0, w)
+        return x

@@ -1,7 +1,8 @@
-"""L(0,n) roots of a solid rod next to a cutoff, resolved in double precision
-(pochhammer._cutoff_local: the k = 0 value as Taylor series about the factors' zeros, plus
-X times the mean slope), against the independent mpmath oracle (Eq. (1) in complex
-mpmath, oracles.root_mp) and mpmath's own Bessel functions."""
+"""L(0,n) and F(m,n) roots of a solid rod next to a cutoff, resolved on the k = 0 value
+plus X times the mean slope (pochhammer._cutoff_local: for L(0,n) the k = 0 value from
+Taylor series about its factors' zeros, for F(m,n) once in mpmath), against independent
+mpmath oracles (Eq. (1) in complex mpmath, oracles.root_mp; the flexural determinant
+built from the potentials, flex_oracle) and mpmath's own Bessel functions."""
 
 from fractions import Fraction
 import math
@@ -9,9 +10,11 @@ import math
 import mpmath
 import numpy as np
 import pytest
+from flex_oracle import root_near as flex_root
 from oracles import r_of, root_mp
 from spies import count_mp_evaluations
 
+import pochhammer as ph
 import pochhammer._tracer as tracer
 from pochhammer import _cutoff_local as L
 from pochhammer._tracer import cutoffs_dimensionless, solve_roots
@@ -135,3 +138,80 @@ def test_bound_is_three_times_the_error():
             worst = max(worst, err / bound)
             n += 1
     assert worst > 0.0  # (errors do occur: the bound is not vacuous)
+
+
+def _flex_oracle(m, x0, w, r):
+    """flex_oracle.root_near, with more digits where x is tiny (its construction cancels
+    as x^m there)."""
+    for dps in (50, 90, 140):
+        try:
+            return float(flex_root(m, x0, w, r, dps=dps))
+        except AssertionError:
+            continue
+    raise AssertionError(f"flexural oracle failed at m={m}, x0={x0!r}, w={w!r}, r={r!r}")
+
+
+def _flexural_cutoffs(r, m, count):
+    rod = ph.Rod.from_speeds(radius=1.0, density=1.0, c_p=1.0 / math.sqrt(r), c_s=1.0)
+    return ph.cutoff_frequencies(rod, count, family="flexural", order=m) * 2 * math.pi
+
+
+# (nu = -0.5 with m = 2, whose first two cutoffs nearly coincide, is left to
+# test_near_cutoff_resolution: there the bound is 1e-11, 500x the errors, and sends most
+# roots to mpmath)
+@pytest.mark.parametrize("m, nu", [(1, 0.3), (2, 0.1), (5, 0.45), (3, -0.9)])
+def test_fmn_roots_next_to_cutoffs_meet_rtol_mostly_without_a_polish(monkeypatch, m, nu):
+    r = r_of(nu)
+    calls = count_mp_evaluations(monkeypatch, tracer, "_mp_polish")
+    tested = 0
+    for wc in _flexural_cutoffs(r, m, 6):
+        for d in (1e-9, 1e-6, 1e-3):
+            w = wc * (1 + d)
+            roots = solve_roots(r, np.array([w]), rtol=RTOL, order=m)
+            i = int(np.argmin(roots.x))
+            x = float(roots.x[i])
+            if x > 0.05 * w:
+                continue
+            assert roots.converged[i]
+            ref = _flex_oracle(m, x, w, r)
+            assert abs(x - ref) <= RTOL * ref, (m, nu, wc, d, x, ref)
+            tested += 1
+    assert tested >= 9
+    assert len(calls) <= tested // 3, calls
+
+
+def test_w3_needs_no_mpmath(monkeypatch):
+    """The benchmark's W3 (F(1,n), nu = 0.3, 1000 frequencies to w = 20)."""
+    r = r_of(0.3)
+    calls = count_mp_evaluations(monkeypatch, tracer, "_mp_polish")
+    roots = solve_roots(r, np.linspace(0.01, 20.0, 1000), rtol=RTOL, order=1)
+    assert not calls
+    assert roots.converged.all()
+
+
+@pytest.mark.slow
+def test_flexural_bound_is_three_times_the_error():
+    """LOCAL_F_ULPS's calibration, on cases apart from it (m = 1, 2, 4, 7; nu from -0.9
+    to 0.49; cutoffs below w = 40; w / w_c - 1 from +-1e-10 to 1e-2)."""
+    rng = np.random.default_rng(1226)
+    n = 0
+    while n < 40:
+        nu = float(rng.uniform(-0.9, 0.49))
+        r = r_of(nu)
+        m = int(rng.choice([1, 2, 4, 7]))
+        cuts = _flexural_cutoffs(r, m, 8)
+        cuts = cuts[cuts < 40.0]
+        if not cuts.size:
+            continue
+        wc = float(rng.choice(cuts))
+        w = wc * (1 + 10 ** rng.uniform(-10, -2) * rng.choice([1, 1, 1, -1]))
+        tab = tracer._table(r, 0.0, m, 1.5 * w + 5.0)
+        roots = solve_roots(r, np.array([w]), rtol=RTOL, order=m)
+        for x0 in roots.x[(roots.x > 0) & (roots.x < 0.05 * w)]:
+            start = float(x0) * (1 + 1e-10 * rng.standard_normal())
+            x, _, _, bound, ok = L.local_root(r, tab, start, w, RTOL, 30, np.empty(0), order=m)
+            assert ok, (m, nu, w, x0)
+            ref = _flex_oracle(m, float(x0), w, r)
+            err = abs(x - ref) / ref
+            assert err <= bound / 3.0, (m, nu, wc, w, x, err, bound)
+            n += 1

@@ -10,29 +10,15 @@ and the flexural determinant built from the potentials (flex_oracle.det_mp).
 
 import math
 
-import mpmath
 import numpy as np
 import pytest
-from flex_oracle import det_mp
+from flex_oracle import root_near as _flex_root_mp
 from oracles import r_of, root_mp
 
 from pochhammer._tracer import cutoffs_dimensionless, solve_roots
 
 RTOL = 1e-12
 OFFSETS = (1e-8, 1e-6, 1e-4)
-
-
-def _flex_root_mp(m, x0, w, r, dps=50):
-    """The oracle's F(m,n) root within 1e-4 (relative) of x0 at fixed w: a sign change
-    there, refined by mpmath's bracketing Illinois iteration, then checked at 1e-30."""
-    with mpmath.workdps(dps):
-        f = lambda t: det_mp(m, t, w, r)  # noqa: E731
-        a, b = mpmath.mpf(x0) * (1 - mpmath.mpf(10) ** -4), mpmath.mpf(x0) * (1 + mpmath.mpf(10) ** -4)
-        assert f(a) * f(b) < 0, (m, x0, w)
-        x = mpmath.findroot(f, (a, b), solver="illinois", verify=False)
-        h = x * mpmath.mpf(10) ** -30
-        assert f(x - h) * f(x + h) < 0, (m, x0, w)
-        return x
 
 
 def _lowest(roots):
