@@ -13,7 +13,8 @@ continuation in x, where Newton's method in w is well conditioned even at
 zero-group-velocity points (there only dw/dx vanishes, not dD/dw).
 
 The functions that evaluate the determinant call ``det3(x, w, r, form, tab)`` -> (D, D_x,
-D_w), a global that is not defined here: :mod:`pochhammer._kernels` compiles a copy of
+D_w), a global that is not defined here (nor ``det3n``, the same with the root's
+resolution bound, for the root queries): :mod:`pochhammer._kernels` compiles a copy of
 them per family of determinants with ``det3`` bound to that family's (:data:`GENERIC`
 names them). The helpers that do not evaluate it are compiled once, here.
 """
@@ -38,6 +39,13 @@ GENERIC = ("newton_w", "trace", "_gap_ok", "trace_each", "verify_each", "_branch
 def det3(x, w, r, form, tab):
     """Placeholder for the family's determinant (D, D_x, D_w): each compiled copy of the
     :data:`GENERIC` functions has its own (:func:`pochhammer._kernels.family`)."""
+    raise NotImplementedError("the continuation runs through pochhammer._kernels.family(form)")
+
+
+def det3n(x, w, r, form, tab):
+    """Placeholder for the family's (D, D_x, D_w, bound): det3's values and the root's
+    resolution bound at (x, w) from the same evaluation (NaN where the family forms it
+    apart)."""
     raise NotImplementedError("the continuation runs through pochhammer._kernels.family(form)")
 
 
@@ -530,19 +538,21 @@ def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_to
     jumped to a neighbouring branch). That last check is skipped when ``isolated``: no
     other branch takes the interval's values of w there (:func:`_isolated`), so a root
     at wt in the interval is this branch's. Otherwise a safeguarded Newton (bisection
-    fallback) on g(x) = w_branch(x) - wt. Returns (x, dw/dx, converged, backward error).
+    fallback) on g(x) = w_branch(x) - wt. Returns (x, dw/dx, converged, backward error,
+    resolution bound): the bound from det3n where the slope and residual were taken
+    (within 1e-14 of x; NaN where the family forms it apart, or at a node).
     """
     if wt == w0:
-        return x0, s0, True, 0.0
+        return x0, s0, True, 0.0, math.nan
     xg = _hermite_inverse(wt, x0, x1, w0, w1, s0, s1)
     # fast path
     x = xg
-    xl = x  # where D, Dx, Dw were last evaluated
+    xl = x  # where D, Dx, Dw (and the bound nz) were last evaluated
     conv = False
     step = math.inf
-    D, Dx, Dw = 0.0, 0.0, 0.0
+    D, Dx, Dw, nz = 0.0, 0.0, 0.0, math.nan
     for _ in range(maxit):
-        D, Dx, Dw = det3(x, wt, r, form, tab)
+        D, Dx, Dw, nz = det3n(x, wt, r, form, tab)
         if Dx == 0.0 or not math.isfinite(D):
             break
         step = D / Dx
@@ -567,11 +577,11 @@ def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_to
             wb, c2, sb, _ = _branch_w(x, x0, x1, w0, w1, s0, s1, r, form, tab, newton_tol, maxit)
             same = c2 and abs(wb - wt) <= 1e3 * newton_tol * max(1.0, wt)
         if same:
-            if abs(step) > 1e-14 * abs(x):  # slope and residual at the final x
+            if abs(step) > 1e-14 * abs(x):  # slope, residual and bound at the final x
                 xl = x
-                D, Dx, Dw = det3(x, wt, r, form, tab)
+                D, Dx, Dw, nz = det3n(x, wt, r, form, tab)
             if Dw != 0.0:  # (else at xl, within 1e-14 of x: the same to round-off)
-                return x, -Dx / Dw, True, _backward_error(xl, wt, D, Dx, Dw)
+                return x, -Dx / Dw, True, _backward_error(xl, wt, D, Dx, Dw), nz
     # robust path: safeguarded Newton on g(x) = w_branch(x) - wt
     a, b = x0, x1
     ga = w0 - wt
@@ -597,10 +607,10 @@ def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_to
             conv = True
             break
         x = xn
-    D, Dx, Dw = det3(x, wt, r, form, tab)
+    D, Dx, Dw, nz = det3n(x, wt, r, form, tab)
     if Dw == 0.0:  # underflow: no slope, so no root to report
-        return x, math.nan, False, math.inf
-    return x, -Dx / Dw, conv, _backward_error(x, wt, D, Dx, Dw)
+        return x, math.nan, False, math.inf, nz
+    return x, -Dx / Dw, conv, _backward_error(x, wt, D, Dx, Dw), nz
 
 
 @numba.njit(cache=True)
@@ -723,7 +733,7 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
     where branch 0's nodes become roots, :func:`_isolated`; 0 for all of them).
 
     Branch b owns nodes ``node_start[b]:node_start[b+1]``. Returns arrays per root:
-    (query index, branch, x, dw/dx, converged, backward error).
+    (query index, branch, x, dw/dx, converged, backward error, resolution bound or NaN).
     """
     nb = node_start.shape[0] - 1
     first, stop = _query_ranges(wq_sorted, nodes_w, node_start)
@@ -734,6 +744,7 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
     sr = np.empty(total)
     cv = np.empty(total, dtype=np.bool_)
     be = np.empty(total)
+    nzr = np.empty(total)
     n = 0
     for b in range(nb):
         p_below = node_start[max(b - 1, 0)]
@@ -745,7 +756,7 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
             isolated, p_below, p_above = _isolated(b, i, nodes_x, nodes_w, node_start, p_below,
                                                    p_above, newton_tol, x_exact0)
             for q in range(lo, hi):
-                x, s, c, e = _solve_on_interval(wq_sorted[q], nodes_x[i], nodes_x[i + 1],
+                x, s, c, e, nz = _solve_on_interval(wq_sorted[q], nodes_x[i], nodes_x[i + 1],
                                                 nodes_w[i], nodes_w[i + 1], nodes_s[i],
                                                 nodes_s[i + 1], r, form, tab, rtol, newton_tol, maxit,
                                                 isolated)
@@ -755,8 +766,9 @@ def solve_queries(wq_sorted, nodes_x, nodes_w, nodes_s, node_start, r, form, tab
                 sr[n] = s
                 cv[n] = c
                 be[n] = e
+                nzr[n] = nz
                 n += 1
-    return qi, br, xr, sr, cv, be
+    return qi, br, xr, sr, cv, be, nzr
 
 
 @numba.njit(cache=True)

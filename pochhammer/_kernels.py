@@ -81,9 +81,9 @@ ROD_VALUE_ULPS = 20.0
 
 
 @numba.njit(cache=True)
-def rod_root_noise(x, w, r, form, tab):
-    """Relative uncertainty of a solid rod's roots x at fixed w (arrays) that its double
-    determinant can resolve: ROD_VALUE_ULPS * eps * (N + |D_A| (r w^2 + x^2) +
+def det_rod_noise(x, w, r, form, tab):
+    """:func:`det_rod`'s (D, D_x, D_w), bit for bit, and the root-resolution bound at
+    (x, w) from the same Bessel values: ROD_VALUE_ULPS * eps * (N + |D_A| (r w^2 + x^2) +
     |D_B| (w^2 + x^2)) / |x D_x|. N is the sum of the absolute values of D's terms
     (L(0,n)) or the permanent of the absolute values of the F(m,n) matrix: D's change,
     to first order, under one unit of relative rounding of every factor. The other two
@@ -92,34 +92,49 @@ def rod_root_noise(x, w, r, form, tab):
     and where a shear factor J_m(beta a)-like value is near its zero, so that its own
     relative rounding is no measure of its error. The bound grows as 1 / x^2 towards a
     cutoff (D_x vanishes with x): at w / w_c - 1 = 1e-8 a double root is good to 1e-9
-    to 1e-7 only. Infinite where it cannot be formed (outside the table, or D_x = 0)."""
+    to 1e-7 only. Infinite where it cannot be formed (outside the table, or D_x = 0).
+    The root queries take it from their last evaluation (one table evaluation fewer per
+    root than :func:`rod_root_noise`)."""
+    X = x * x
+    f0a, f1a, f2a, _ = table_eval(r * w * w - X, tab)
+    f0b, f1b, f2b, _ = table_eval(w * w - X, tab)
+    if form >= FORM_FLEXURAL:
+        m = float(form - FORM_FLEXURAL)
+        D, Dx_ab, D_A, D_B = combine_flexural_ab(x, w, r, m, f0a, f1a, f2a, f0b, f1b, f2b)
+        Dx = Dx_ab - 2.0 * x * (D_A + D_B)
+        e11, e12, e13, e21, e22, e23, e31, e32, e33 = flexural_entries(x, w, r, m, f0a, f1a, f0b, f1b, f2b)
+        N = (abs(e11) * (abs(e22 * e33) + abs(e23 * e32)) + abs(e12) * (abs(e21 * e33) + abs(e23 * e31))
+             + abs(e13) * (abs(e21 * e32) + abs(e22 * e31)))
+    else:
+        if form == FORM_NU0:
+            D, D_X, D_A, D_B = combine_nu0_ab(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
+            N = _term_sum_nu0(x, w, r, f0a, f1a, f0b, f1b)
+        else:
+            D, D_X, D_A, D_B = combine_ab(x, w, r, f0a, f1a, f2a, f0b, f1b, f2b)
+            N = _term_sum(x, w, r, f0a, f1a, f0b, f1b)
+        Dx = 2.0 * x * (D_X - D_A - D_B)
+    Dw = 2.0 * w * (r * D_A + D_B)
+    u = w * w
+    N += abs(D_A) * (abs(r * u) + X) + abs(D_B) * (u + X)
+    den = abs(x * Dx)
+    v = ROD_VALUE_ULPS * 2.220446049250313e-16 * N / den if den > 0.0 else math.inf
+    return D, Dx, Dw, v if math.isfinite(v) else math.inf
+
+
+@numba.njit(cache=True)
+def rod_root_noise(x, w, r, form, tab):
+    """Relative uncertainty of a solid rod's roots x at fixed w (arrays) that its double
+    determinant can resolve (:func:`det_rod_noise`'s bound at each)."""
     out = np.empty(x.shape[0])
     for i in range(x.shape[0]):
-        xi, wi = x[i], w[i]
-        X = xi * xi
-        f0a, f1a, f2a, _ = table_eval(r * wi * wi - X, tab)
-        f0b, f1b, f2b, _ = table_eval(wi * wi - X, tab)
-        if form >= FORM_FLEXURAL:
-            m = float(form - FORM_FLEXURAL)
-            e11, e12, e13, e21, e22, e23, e31, e32, e33 = flexural_entries(xi, wi, r, m, f0a, f1a, f0b, f1b, f2b)
-            N = (abs(e11) * (abs(e22 * e33) + abs(e23 * e32)) + abs(e12) * (abs(e21 * e33) + abs(e23 * e31))
-                 + abs(e13) * (abs(e21 * e32) + abs(e22 * e31)))
-            _, Dx_ab, D_A, D_B = combine_flexural_ab(xi, wi, r, m, f0a, f1a, f2a, f0b, f1b, f2b)
-            Dx = Dx_ab - 2.0 * xi * (D_A + D_B)
-        else:
-            if form == FORM_NU0:
-                N = _term_sum_nu0(xi, wi, r, f0a, f1a, f0b, f1b)
-                _, D_X, D_A, D_B = combine_nu0_ab(xi, wi, r, f0a, f1a, f2a, f0b, f1b, f2b)
-            else:
-                N = _term_sum(xi, wi, r, f0a, f1a, f0b, f1b)
-                _, D_X, D_A, D_B = combine_ab(xi, wi, r, f0a, f1a, f2a, f0b, f1b, f2b)
-            Dx = 2.0 * xi * (D_X - D_A - D_B)
-        u = wi * wi
-        N += abs(D_A) * (abs(r * u) + X) + abs(D_B) * (u + X)
-        den = abs(xi * Dx)
-        v = ROD_VALUE_ULPS * 2.220446049250313e-16 * N / den if den > 0.0 else math.inf
-        out[i] = v if math.isfinite(v) else math.inf
+        out[i] = det_rod_noise(x[i], w[i], r, form, tab)[3]
     return out
+
+
+@numba.njit(cache=True)
+def _no_noise(D, Dx, Dw):
+    """A family's (D, D_x, D_w) with no bound alongside (NaN: the tracer forms it apart)."""
+    return D, Dx, Dw, math.nan
 
 
 @numba.njit(cache=True)
@@ -141,15 +156,32 @@ def det_pipe_thin(x, w, r, form, tab):
     return thin_det(x, w, r, tab)
 
 
-def _compile_family(det, name: str) -> types.SimpleNamespace:
-    """Copies of the generic continuation functions whose ``det3`` is ``det``.
+@numba.njit(cache=True)
+def det_pipe_l_noise(x, w, r, form, tab):
+    return _no_noise(*det_pipe_l(x, w, r, form, tab))
+
+
+@numba.njit(cache=True)
+def det_pipe_f_noise(x, w, r, form, tab):
+    return _no_noise(*det_pipe_f(x, w, r, form, tab))
+
+
+@numba.njit(cache=True)
+def det_pipe_thin_noise(x, w, r, form, tab):
+    return _no_noise(*det_pipe_thin(x, w, r, form, tab))
+
+
+def _compile_family(det, detn, name: str) -> types.SimpleNamespace:
+    """Copies of the generic continuation functions whose ``det3`` is ``det`` and whose
+    ``det3n`` (the same with the root-resolution bound, or NaN) is ``detn``.
 
     Each copy is the same code object under its own name (``trace_pipe_f``, ...), with
     globals in which det3 and every generic function are this family's: Numba caches a
     function under its qualified name, so the families' machine code never mixes."""
     space = dict(vars(C))
     space["det3"] = det
-    kernels = {"det3": det}
+    space["det3n"] = detn
+    kernels = {"det3": det, "det3n": detn}
     for fn_name in C.GENERIC:
         py = getattr(C, fn_name)
         copy = types.FunctionType(py.__code__, space, f"{fn_name}_{name}", py.__defaults__)
@@ -160,10 +192,10 @@ def _compile_family(det, name: str) -> types.SimpleNamespace:
     return types.SimpleNamespace(**kernels)
 
 
-_ROD = _compile_family(det_rod, "rod")
-_PIPE_L = _compile_family(det_pipe_l, "pipe_l")
-_PIPE_F = _compile_family(det_pipe_f, "pipe_f")
-_PIPE_THIN = _compile_family(det_pipe_thin, "pipe_thin")
+_ROD = _compile_family(det_rod, det_rod_noise, "rod")
+_PIPE_L = _compile_family(det_pipe_l, det_pipe_l_noise, "pipe_l")
+_PIPE_F = _compile_family(det_pipe_f, det_pipe_f_noise, "pipe_f")
+_PIPE_THIN = _compile_family(det_pipe_thin, det_pipe_thin_noise, "pipe_thin")
 
 
 def rod_form(form: int) -> bool:

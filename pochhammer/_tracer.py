@@ -844,7 +844,7 @@ def _cutoff_local_root(r, tab, x, w, noise, rtol, maxiter, order=0):
 
 
 def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apart,
-                        rtol, maxiter, order=0, mode=None, mp_dps=0):
+                        rtol, maxiter, order=0, mode=None, mp_dps=0, noise=None):
     """Roots the double determinant cannot resolve to rtol (root_noise): near a cutoff,
     where the condition number of k grows as 1 / k^2 (a solid rod's or a pipe's); in
     thin walls (and as nu -> -1), where the rows of a pipe's two surfaces nearly
@@ -857,8 +857,16 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
     wall's transfer matrix (_thin_rescue); then mpmath. One that does not converge there
     is flagged with the reason. With ``mp_dps`` (precision="mpmath") every such
     root is polished in mpmath to that precision's tolerance instead (the caller's
-    polish of every root skips these), with at least the digits its bound asks for."""
-    noise = root_noise(x, wq, r, form, tab)
+    polish of every root skips these), with at least the digits its bound asks for.
+    ``noise``: the roots' bounds where the root queries formed them already (NaN where
+    not; None: none)."""
+    if noise is None:
+        noise = root_noise(x, wq, r, form, tab)
+    else:
+        todo = np.isnan(noise)
+        if todo.any():
+            noise = noise.copy()
+            noise[todo] = root_noise(x[todo], wq[todo], r, form, tab)
     for i in np.flatnonzero((noise > rtol) & (x > 0.0) & ~apart):
         shift = noisy_shift(float(noise[i]))
         if order == 1 and (mode is None or mode[i] == 0) and not mp_dps:
@@ -1122,7 +1130,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     form = _form(r, order, eta)
     # F(1,1)'s nodes below the end of its start (_f11_start) interpolate those (not roots)
     x_exact0 = float(_f11_start(r, eta)[0][-1]) if order == 1 else 0.0
-    qi, mode, x, slope, conv, res = K.family(form).solve_queries(
+    qi, mode, x, slope, conv, res, noise = K.family(form).solve_queries(
         ws, br.nodes_x, br.nodes_w, br.nodes_s, br.node_start, r, form, tab, rtol, NEWTON_TOL,
         int(maxiter), x_exact0)
     query = srt[qi]
@@ -1132,7 +1140,7 @@ def solve_roots(r: float, w: np.ndarray, *, rtol: float = RTOL, precision: str =
     if order == 1:  # F(1,1) near the origin is solved apart, below
         apart[(mode == 0) & (w[query] < _f11_start(r, eta)[1][-1])] = True
     _polish_noisy_roots(r, eta, form, tab, w[query], x, slope, conv, res, reason, apart, rtol,
-                        int(maxiter), order, mode, int(dps) if precision == "mpmath" else 0)
+                        int(maxiter), order, mode, int(dps) if precision == "mpmath" else 0, noise)
     if form in K.NU0_FORMS:
         n0 = x.size
         query, mode, x, slope, conv, res = _add_plane_wave(w, br, tab, query, mode, x, slope,
