@@ -269,24 +269,29 @@ def _mean_slope(X, w, r, m, tab, t8, w8, t5, w5):
 
 
 @numba.njit(cache=True)
+def _taylor_factor(coef, delta):
+    """(value, relative rounding / eps, truncation ok) of a factor's Taylor sum."""
+    v, a, last = _taylor(coef, delta)
+    if v == 0.0:
+        return v, math.inf, False
+    return v, a / abs(v), last <= _EPS * abs(v)
+
+
+@numba.njit(cache=True)
 def _factors(w, r, tab, zs, cs, zd, cd):
     """(D(w, 0), its relative error / (LOCAL_ULPS eps), truncation ok): the k = 0 value
     B0^2 f1(B0) Q(A0); a factor with a Taylor series (zs > 0, zd > 0) is summed about
     its z0, the other taken from the double table."""
     Ah, Al, Bh, Bl = _arguments(0.0, w, r)  # A0 = r w^2, B0 = w^2, exactly
     if zs > 0.0:
-        f1b, ab, last = _taylor(cs, (Bh - zs) + Bl)
-        rel_b = ab / abs(f1b) if f1b != 0.0 else math.inf
-        ok_b = last <= _EPS * abs(f1b)
+        f1b, rel_b, ok_b = _taylor_factor(cs, (Bh - zs) + Bl)
     else:
         f0b, f1b, f2b = _table_at(Bh, Bl, tab, 0)
         rel_b = (_envelope(Bh, 0, f0b, f1b, f2b)[1] * (1.0 + 0.5 * math.sqrt(Bh)) / abs(f1b)
                  if f1b != 0.0 else math.inf)
         ok_b = True
     if zd > 0.0:
-        q, aq, last = _taylor(cd, (Ah - zd) + Al)
-        rel_a = aq / abs(q) if q != 0.0 else math.inf
-        ok_a = last <= _EPS * abs(q)
+        q, rel_a, ok_a = _taylor_factor(cd, (Ah - zd) + Al)
     else:
         f0a, f1a, f2a = _table_at(Ah, Al, tab, 0)
         q = 2.0 * r * f1a - f0a
