@@ -49,25 +49,27 @@ from ._determinant import combine_ab
 from ._flexural import combine_flexural_ab
 from ._kernels import FORM_FLEXURAL, FORM_GENERAL, det_rod
 
-__all__ = ["LOCAL_ULPS", "LOCAL_F_ULPS", "TAYLOR_RADIUS", "TAYLOR_TERMS", "GAUSS_NODES", "local_root",
+__all__ = ["LOCAL_ULPS", "LOCAL_F_ULPS", "LOCAL_MAX_X_RATIO", "TAYLOR_RADIUS", "TAYLOR_TERMS", "GAUSS_NODES", "local_root",
            "shear_taylor", "dilatational_taylor", "near_zero_taylor", "mp_flexural_k0"]
 
 #: Scale of the resolution bound of a root solved here: units of the double epsilon times
 #: the first-order rounding of each part (the Taylor sums' terms; the double factors' and
 #: G's terms with every Bessel value at its envelope, which SciPy's values and so the
 #: tables meet to about eps (1 + s / 2)). Calibrated against the independent mpmath
-#: oracle's roots (Eq. (1) in complex mpmath): 600 roots within w / w_c - 1 = +-1e-10 to
-#: 1e-2 of the cutoffs of random rods, nu -0.9 to 0.49, w_c up to 200; the largest error
-#: was 0.45 of one unit (median 0.07), so 1.5 keeps the bound 3.3x above every one
-#: (tests/pochhammer/test_cutoff_local.py checks 60 more). At rtol = 1e-12 it refused 6
-#: of them (all with w_c > 40), which the mpmath polish then takes.
-LOCAL_ULPS = 1.5
+#: oracle's roots (Eq. (1) in complex mpmath): 900 roots within w / w_c - 1 = +-1e-10 to
+#: 3e-2 of the cutoffs of random rods, nu -0.9 to 0.49, w_c up to 200, k a up to
+#: LOCAL_MAX_X_RATIO w; the largest error was 0.62 of one unit (median 0.06), so 2 keeps
+#: the bound 3.2x above every one (tests/pochhammer/test_cutoff_local.py checks 60 more).
+#: At rtol = 1e-12 it refused 2 % of those next to a cutoff (k a <= 0.05 w) and more
+#: farther out, which the mpmath polish then takes.
+LOCAL_ULPS = 2.0
 #: ... and of a F(m,n) root's (D(w, 0) in mpmath; G's terms bounded through the entries,
 #: cofactors and entry derivatives, each in absolute value, which counts most roundings
-#: several times over): on 400 roots (m = 1, 2, 3, 5, 8, nu -0.9 to 0.49, cutoffs below
-#: w = 60, w / w_c - 1 = +-1e-10 to 1e-2) against the flexural oracle built from the
-#: potentials, the largest error was 0.19 of one unit (median 0.02), so 0.6 keeps the
-#: bound 3.2x above every one. At rtol = 1e-12 it refused 14 % of them (to mpmath).
+#: several times over): on 650 roots (m = 1, 2, 3, 5, 8, nu -0.9 to 0.49, cutoffs below
+#: w = 60, w / w_c - 1 = +-1e-10 to 3e-2, k a up to LOCAL_MAX_X_RATIO w) against the
+#: flexural oracle built from the potentials, the largest error was 0.19 of one unit
+#: (median 0.02), so 0.6 keeps the bound 3.2x above every one. At rtol = 1e-12 it
+#: refused 12-14 % of them (to mpmath).
 LOCAL_F_ULPS = 0.6
 #: A factor is summed as a Taylor series about the double z0 next to its nearest zero
 #: when its argument's square root is within TAYLOR_RADIUS (radians of sqrt(z)) of
@@ -413,6 +415,11 @@ def mp_flexural_k0(r: float, w: float, m: int, dps: int | None = None) -> float:
     return float(-e32 * (e11 * e23 - e13 * e21))
 
 
+#: Roots are solved here only up to x = LOCAL_MAX_X_RATIO * w (k a up to that fraction of
+#: omega a / c_s: phase speeds above 6.7 c_s), the range the bounds were calibrated on
+#: (around cutoffs); a noisy root beyond it (a cancellation of another kind) is left to
+#: mpmath.
+LOCAL_MAX_X_RATIO = 0.15
 #: Digits of a F(m,n) root's k = 0 value D(w, 0) in mpmath (next to a cutoff it is
 #: small: its factors' cancellation costs at most the 16 digits of w).
 D0_DPS = 40
@@ -426,6 +433,8 @@ def local_root(r: float, tab, x0: float, w: float, rtol: float, maxiter: int, di
     ``ulps``: the bound's scale (default LOCAL_ULPS, LOCAL_F_ULPS).
     Returns (x, dw/dx, backward error, bound, converged)."""
     w = float(w)
+    if not 0.0 < x0 <= LOCAL_MAX_X_RATIO * w:
+        return float(x0), math.nan, math.inf, math.inf, False
     if ulps is None:
         ulps = LOCAL_ULPS if order == 0 else LOCAL_F_ULPS
     if order == 0:

@@ -116,7 +116,8 @@ def test_w2_needs_no_mpmath(monkeypatch):
 @pytest.mark.slow
 def test_bound_is_three_times_the_error():
     """LOCAL_ULPS's calibration, on cases apart from it: nu from -0.9 to 0.49, cutoffs up to
-    w = 200, w / w_c - 1 from +-1e-10 to 1e-2; every error is at most a third of the bound."""
+    w = 200, w / w_c - 1 from +-1e-10 to 3e-2 (k a up to LOCAL_MAX_X_RATIO w); every error is at
+    most a third of the bound."""
     rng = np.random.default_rng(2026)
     worst, n = 0.0, 0
     while n < 60:
@@ -124,11 +125,11 @@ def test_bound_is_three_times_the_error():
         r = r_of(nu)
         cuts = cutoffs_dimensionless(r, 200.0)
         wc = float(rng.choice(cuts))
-        w = wc * (1 + 10 ** rng.uniform(-10, -2) * rng.choice([1, 1, 1, -1]))
+        w = wc * (1 + 10 ** rng.uniform(-10, -1.5) * rng.choice([1, 1, 1, -1]))
         _, tab = tracer._trace(r, w * 1.01, rtol=RTOL)
         zeros = tracer._dilatational_zeros_p(r, 512.0)
         roots = solve_roots(r, np.array([w]), rtol=RTOL)
-        for x0 in roots.x[(roots.x > 0) & (roots.x < 0.05 * w)]:
+        for x0 in roots.x[(roots.x > 0) & (roots.x <= L.LOCAL_MAX_X_RATIO * w)]:
             start = float(x0) * (1 + 1e-10 * rng.standard_normal())
             x, _, _, bound, ok = L.local_root(r, tab, start, w, RTOL, 30, zeros)
             assert ok, (nu, w, x0)
@@ -192,7 +193,7 @@ def test_w3_needs_no_mpmath(monkeypatch):
 @pytest.mark.slow
 def test_flexural_bound_is_three_times_the_error():
     """LOCAL_F_ULPS's calibration, on cases apart from it (m = 1, 2, 4, 7; nu from -0.9
-    to 0.49; cutoffs below w = 40; w / w_c - 1 from +-1e-10 to 1e-2)."""
+    to 0.49; cutoffs below w = 40; w / w_c - 1 from +-1e-10 to 3e-2)."""
     rng = np.random.default_rng(1226)
     n = 0
     while n < 40:
@@ -204,10 +205,10 @@ def test_flexural_bound_is_three_times_the_error():
         if not cuts.size:
             continue
         wc = float(rng.choice(cuts))
-        w = wc * (1 + 10 ** rng.uniform(-10, -2) * rng.choice([1, 1, 1, -1]))
+        w = wc * (1 + 10 ** rng.uniform(-10, -1.5) * rng.choice([1, 1, 1, -1]))
         tab = tracer._table(r, 0.0, m, 1.5 * w + 5.0)
         roots = solve_roots(r, np.array([w]), rtol=RTOL, order=m)
-        for x0 in roots.x[(roots.x > 0) & (roots.x < 0.05 * w)]:
+        for x0 in roots.x[(roots.x > 0) & (roots.x <= L.LOCAL_MAX_X_RATIO * w)]:
             start = float(x0) * (1 + 1e-10 * rng.standard_normal())
             x, _, _, bound, ok = L.local_root(r, tab, start, w, RTOL, 30, np.empty(0), order=m)
             assert ok, (m, nu, w, x0)
@@ -215,3 +216,17 @@ def test_flexural_bound_is_three_times_the_error():
             err = abs(x - ref) / ref
             assert err <= bound / 3.0, (m, nu, wc, w, x, err, bound)
             n += 1
+
+
+def test_refuses_roots_beyond_its_calibrated_range():
+    """A root with k a above LOCAL_MAX_X_RATIO * omega a / c_s is not solved here (the
+    bounds were calibrated next to cutoffs only): local_root says so, the caller goes to
+    mpmath."""
+    r = r_of(0.3)
+    w = 10.0
+    roots = solve_roots(r, np.array([w]), rtol=RTOL)
+    tab = tracer._table(r, 0.0, 0, 1.5 * w + 5.0)
+    x0 = float(roots.x[np.argmax(roots.x)])  # L(0,1): k a about w / 0.93
+    assert x0 > L.LOCAL_MAX_X_RATIO * w
+    *_, ok = L.local_root(r, tab, x0, w, RTOL, 30, tracer._dilatational_zeros_p(r, 64.0))
+    assert not ok
