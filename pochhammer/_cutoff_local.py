@@ -60,8 +60,8 @@ __all__ = ["LOCAL_ULPS", "LOCAL_F_ULPS", "LOCAL_MAX_X_RATIO", "TAYLOR_RADIUS", "
 #: 3e-2 of the cutoffs of random rods, nu -0.9 to 0.49, w_c up to 200, k a up to
 #: LOCAL_MAX_X_RATIO w; the largest error was 0.62 of one unit (median 0.06), so 2 keeps
 #: the bound 3.2x above every one (tests/pochhammer/test_cutoff_local.py checks 60 more).
-#: At rtol = 1e-12 it refused 2 % of those next to a cutoff (k a <= 0.05 w) and more
-#: farther out, which the mpmath polish then takes.
+#: At rtol = 1e-12 it refused 1 % of those next to a cutoff (k a <= 0.05 w) and 37 % of
+#: those farther out, which the mpmath polish then takes.
 LOCAL_ULPS = 2.0
 #: ... and of a F(m,n) root's (D(w, 0) in mpmath; G's terms bounded through the entries,
 #: cofactors and entry derivatives, each in absolute value, which counts most roundings
@@ -69,7 +69,7 @@ LOCAL_ULPS = 2.0
 #: w = 60, w / w_c - 1 = +-1e-10 to 3e-2, k a up to LOCAL_MAX_X_RATIO w) against the
 #: flexural oracle built from the potentials, the largest error was 0.19 of one unit
 #: (median 0.02), so 0.6 keeps the bound 3.2x above every one. At rtol = 1e-12 it
-#: refused 12-14 % of them (to mpmath).
+#: refused 12 % of them (to mpmath).
 LOCAL_F_ULPS = 0.6
 #: A factor is summed as a Taylor series about the double z0 next to its nearest zero
 #: when its argument's square root is within TAYLOR_RADIUS (radians of sqrt(z)) of
