@@ -734,6 +734,13 @@ def noisy_dps(noise: float) -> int:
     return RESCUE_DPS + int(math.ceil(math.log10(max(noise, 1e-16) / 1e-16)))
 
 
+def _polish_digits(lost: int, mp_dps: int, rtol: float) -> tuple:
+    """(digits, tolerance) of the mpmath polish of a root whose double evaluation loses
+    ``lost`` digits: RESCUE_DPS + lost, to a thousandth of rtol; with precision="mpmath"
+    (``mp_dps`` > 0) at least mp_dps + lost, to that precision's tolerance."""
+    return max(RESCUE_DPS, mp_dps) + lost, (10.0 ** (3 - mp_dps) if mp_dps else 1e-3 * rtol)
+
+
 def noisy_shift(noise: float, floor: float = MPMATH_MAX_SHIFT) -> float:
     """Largest relative move of the polish of a root resolved only to ``noise``:
     max(floor, NOISY_SHIFT_FACTOR * noise), and ``floor`` alone where the bound is not
@@ -890,10 +897,7 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
                 x[i], slope[i], res[i] = got
                 conv[i], reason[i] = True, ""
                 continue
-        dps = noisy_dps(noise[i])
-        tol = 1e-3 * rtol
-        if mp_dps:  # mp_dps digits on top of those the cancellation costs
-            dps, tol = max(dps, mp_dps + dps - RESCUE_DPS), 10.0 ** (3 - mp_dps)
+        dps, tol = _polish_digits(noisy_dps(noise[i]) - RESCUE_DPS, mp_dps, rtol)
         curv = (newton_curvature(float(x[i]), float(wq[i]), r, form, tab)
                 if noise[i] <= ONE_STEP_NOISE else None)
         xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=tol, order=order,
@@ -1074,9 +1078,8 @@ def _f11_low(r: float, wt: np.ndarray, options: dict, guess: np.ndarray | None =
             lost = _f11_dps(x0, eta) - RESCUE_DPS
         if eta > 0.0:
             lost = max(lost, _f11_dps(x0, eta) - RESCUE_DPS)
-        dps = max(RESCUE_DPS, mp_dps) + lost
-        xi, si, ok, ri = _mp_polish(x0, float(wt[i]), r, dps, int(maxiter),
-                                    tol=10.0 ** (3 - mp_dps) if mp_dps else 1e-3 * rtol, order=1,
+        dps, tol = _polish_digits(lost, mp_dps, rtol)
+        xi, si, ok, ri = _mp_polish(x0, float(wt[i]), r, dps, int(maxiter), tol=tol, order=1,
                                     max_shift=0.2, eta=eta)
         ok = ok and ri <= max(BACKWARD_TOL, rtol)
         x[i], slope[i], conv[i], res[i] = xi, si, ok, ri
