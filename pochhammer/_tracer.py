@@ -876,30 +876,21 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
             noise[todo] = root_noise(x[todo], wq[todo], r, form, tab)
     for i in np.flatnonzero((noise > rtol) & (x > 0.0) & ~apart):
         shift = noisy_shift(float(noise[i]))
+        x0, w0, n0 = float(x[i]), float(wq[i]), float(noise[i])
+        got = None  # the double-precision forms first, in the order of the docstring
         if order == 1 and (mode is None or mode[i] == 0) and not mp_dps:
-            got = _f11_origin_root(r, float(wq[i]), float(x[i]), rtol, maxiter, eta, shift)
-            if got is not None:
-                apart[i] = True
-                x[i], slope[i], res[i] = got
-                conv[i], reason[i] = True, ""
-                continue
-        if K.rod_form(form) and form != K.FORM_NU0 and not mp_dps:
-            got = _cutoff_local_root(r, tab, float(x[i]), float(wq[i]), float(noise[i]), rtol, maxiter, order)
-            if got is not None:
-                apart[i] = True
-                x[i], slope[i], res[i] = got
-                conv[i], reason[i] = True, ""
-                continue
-        if K.gazis_pipe_f(form) and not mp_dps:
-            got = _thin_rescue(r, eta, order, float(x[i]), float(wq[i]), float(noise[i]), rtol)
-            if got is not None:
-                apart[i] = True
-                x[i], slope[i], res[i] = got
-                conv[i], reason[i] = True, ""
-                continue
+            got = _f11_origin_root(r, w0, x0, rtol, maxiter, eta, shift)
+        if got is None and K.rod_form(form) and form != K.FORM_NU0 and not mp_dps:
+            got = _cutoff_local_root(r, tab, x0, w0, n0, rtol, maxiter, order)
+        if got is None and K.gazis_pipe_f(form) and not mp_dps:
+            got = _thin_rescue(r, eta, order, x0, w0, n0, rtol)
+        if got is not None:
+            apart[i] = True
+            x[i], slope[i], res[i] = got
+            conv[i], reason[i] = True, ""
+            continue
         dps, tol = _polish_digits(noisy_dps(noise[i]) - RESCUE_DPS, mp_dps, rtol)
-        curv = (newton_curvature(float(x[i]), float(wq[i]), r, form, tab)
-                if noise[i] <= ONE_STEP_NOISE else None)
+        curv = newton_curvature(x0, w0, r, form, tab) if n0 <= ONE_STEP_NOISE else None
         xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=tol, order=order,
                                     max_shift=shift, eta=eta, curvature=curv)
         apart[i] = True
