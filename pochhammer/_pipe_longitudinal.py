@@ -66,6 +66,14 @@ _HEADER = 8
 TABLE_DPS = 40
 
 
+def _fundamental_values(s, a, z0, z1, w0, w1, z0a, z1a, w0a, w1a, pi):
+    """(y1, y1'/c, y2, y2') at r = 1 for c = s^2 > 0 from (J, Y) = (z, w) of orders 0, 1
+    at s and s a (plain arithmetic, as :func:`_fundamental_terms`)."""
+    h = pi * a / 2
+    return (h * s * (w0 * z1a - z0 * w1a), h * (z1 * w1a - w1 * z1a), h * (w0 * z0a - z0 * w0a),
+            h * s * (z1 * w0a - w1 * z0a))
+
+
 def _fundamental_terms(positive, s, a, z0, z1, w0, w1, z0a, z1a, w0a, w1a, pi):
     """(y1, y1'/c, y2, y2') at r = 1 and their s-derivatives, from the Bessel pair at s
     and s a: (z, w) = (J, Y) for c = s^2 > 0, (I, K) for c = -s^2 < 0. Plain arithmetic,
@@ -77,7 +85,7 @@ def _fundamental_terms(positive, s, a, z0, z1, w0, w1, z0a, z1a, w0a, w1a, pi):
         h = pi * a / 2
         v1 = w0 * z1a - z0 * w1a
         v4 = z1 * w0a - w1 * z0a
-        vals = (h * s * v1, h * (z1 * w1a - w1 * z1a), h * (w0 * z0a - z0 * w0a), h * s * v4)
+        vals = _fundamental_values(s, a, z0, z1, w0, w1, z0a, z1a, w0a, w1a, pi)
         ds = (h * v1 + h * s * (-w1 * z1a + a * w0 * dz1a + z1 * w1a - a * z0 * dw1a),
               h * (dz1 * w1a + a * z1 * dw1a - dw1 * z1a - a * w1 * dz1a),
               h * (-w1 * z0a - a * w0 * z1a + z1 * w0a + a * z0 * w1a),
@@ -134,6 +142,15 @@ def _fundamental_mp(ctx, c, a):
     vals, ds = _fundamental_terms(c > 0, s, a, z0, z1, w0, w1, z0a, z1a, w0a, w1a, ctx.pi)
     g = 1 / (2 * s) if c > 0 else -1 / (2 * s)  # d/dc = (d/ds) / (dc/ds), c = +-s^2
     return vals + tuple(d * g for d in ds)
+
+
+def fundamental_values_mp(ctx, c, a):
+    """(y1, y1'/c, y2, y2') at r = 1 for real c > 0 in mpmath, without the derivatives
+    (half the cost of :func:`_fundamental_mp`)."""
+    s = ctx.sqrt(c)
+    (z0, w0), (z1, w1) = jy_n1_n(ctx, 1, s)
+    (z0a, w0a), (z1a, w1a) = jy_n1_n(ctx, 1, s * a)
+    return _fundamental_values(s, a, z0, z1, w0, w1, z0a, z1a, w0a, w1a, ctx.pi)
 
 
 def switch_piece(eta: float) -> int:
