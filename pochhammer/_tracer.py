@@ -833,18 +833,24 @@ def _dilatational_zeros_p(r: float, w_limit: float) -> np.ndarray:
     return p
 
 
-def _cutoff_local_root(r, tab, x, w, noise, rtol, maxiter, order=0):
-    """A solid rod's L(0,n) or F(order,n) root (x, w) that its determinant as it stands
-    resolves only to ``noise``, solved again on its k = 0 value plus X times its mean
-    slope (_cutoff_local: in double precision, but for a F(m,n) root's k = 0 value, once
-    in mpmath). Returns (x, dw/dx, backward error) if that converges, its own bound meets
+def _cutoff_local_root(r, eta, form, tab, x, w, noise, rtol, maxiter, order=0):
+    """A solid rod's L(0,n) or F(order,n) root, or a pipe's L(0,n) root, (x, w) that its
+    determinant as it stands resolves only to ``noise``, solved again on its k = 0 value
+    plus X times its mean slope (_cutoff_local, _pipe_cutoff_local: in double precision,
+    but for a F(m,n) root's k = 0 value, once in mpmath, and a pipe's factor next to its
+    zero). Returns (x, dw/dx, backward error) if that converges, its own bound meets
     rtol, it stays within noisy_shift(noise) of x and its backward error is at most
     max(BACKWARD_TOL, rtol); else None (the caller goes on to mpmath)."""
-    from ._cutoff_local import local_root
+    if form == K.FORM_PIPE_L:
+        from ._pipe_cutoff_local import local_pipe_root
 
-    limit = 2.0 ** math.ceil(math.log2(max(2.0 * w + 8.0, 8.0)))
-    zeros = _dilatational_zeros_p(float(r), limit) if order == 0 else np.empty(0)
-    xi, si, ri, bound, ok = local_root(r, tab, x, w, rtol, maxiter, zeros, order=order)
+        xi, si, ri, bound, ok = local_pipe_root(r, eta, tab, x, w, rtol, maxiter)
+    else:
+        from ._cutoff_local import local_root
+
+        limit = 2.0 ** math.ceil(math.log2(max(2.0 * w + 8.0, 8.0)))
+        zeros = _dilatational_zeros_p(float(r), limit) if order == 0 else np.empty(0)
+        xi, si, ri, bound, ok = local_root(r, tab, x, w, rtol, maxiter, zeros, order=order)
     if ok and bound <= rtol and abs(xi - x) <= noisy_shift(noise) * x and ri <= max(BACKWARD_TOL, rtol):
         return xi, si, ri
     return None
@@ -859,8 +865,8 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
     a F(1,1) root (``mode`` 0) near the origin (|A|, |B| <= Z_MAX, Z_MAX_PIPE) on the
     3x3 over w^2 or the 6x6 over w^4 (_f11_origin_root), which have no cancellation there
     (not a root near a cutoff: their resolution bounds are the origin's, blind to the
-    cutoff's); a solid rod's root on its k = 0 value plus X times its mean slope
-    (_cutoff_local_root, double precision); a pipe's F(m,n) root of Gazis's 6x6 on the
+    cutoff's); a solid rod's root, or a pipe's L(0,n) root, on its k = 0 value plus X
+    times its mean slope (_cutoff_local_root); a pipe's F(m,n) root of Gazis's 6x6 on the
     wall's transfer matrix (_thin_rescue); then mpmath. One that does not converge there
     is flagged with the reason. With ``mp_dps`` (precision="mpmath") every such
     root is polished in mpmath to that precision's tolerance instead (the caller's
@@ -880,8 +886,8 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
         got = None  # the double-precision forms first, in the order of the docstring
         if order == 1 and (mode is None or mode[i] == 0) and not mp_dps:
             got = _f11_origin_root(r, w0, x0, rtol, maxiter, eta, shift)
-        if got is None and K.rod_form(form) and form != K.FORM_NU0 and not mp_dps:
-            got = _cutoff_local_root(r, tab, x0, w0, n0, rtol, maxiter, order)
+        if got is None and (K.rod_form(form) and form != K.FORM_NU0 or form == K.FORM_PIPE_L) and not mp_dps:
+            got = _cutoff_local_root(r, eta, form, tab, x0, w0, n0, rtol, maxiter, order)
         if got is None and K.gazis_pipe_f(form) and not mp_dps:
             got = _thin_rescue(r, eta, order, x0, w0, n0, rtol)
         if got is not None:
