@@ -81,11 +81,19 @@ def _real_eq1(x, w, r):
     return (val / q).real
 
 
+def secant_start(x0):
+    """Two starting points for mpmath's secant next to x0: from x0 alone it takes x0 + 1/4
+    as the second, and its first step can leave the root's basin (from 1.7e-14 of L(0,1)'s
+    root at nu = -0.5, ka 0.42, it went to ka = -10.6)."""
+    x0 = mpmath.mpf(x0)
+    return (x0, x0 * (1 + mpmath.mpf(10) ** -8) if x0 else mpmath.mpf(10) ** -8)
+
+
 def root_mp(x0, w, r, dps=40):
     """Root in x of Eq. (1) at fixed w by mpmath.findroot (secant), from x0."""
     with mpmath.workdps(dps):
         f = lambda x: _real_eq1(x, w, r)  # noqa: E731
-        x = mpmath.findroot(f, mpmath.mpf(x0), verify=False)
+        x = mpmath.findroot(f, secant_start(x0), verify=False)
         # verify here, relative to the slope (Eq. (1)'s values scale like w^4)
         step = f(x) / mpmath.diff(f, x)
         if not abs(step) <= mpmath.mpf(10) ** (-dps + 8) * abs(x):

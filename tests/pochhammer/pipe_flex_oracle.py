@@ -21,6 +21,7 @@ import math
 
 import mpmath
 import numpy as np
+from oracles import secant_start
 from scipy import special
 
 
@@ -95,14 +96,14 @@ def mp_gazis_det(m, x, w, ratio, eta, dps=40):
 def mp_root_near(m, x0, w, ratio, eta, dps=40):
     """The oracle's root in x at fixed w nearest x0 (mpmath secant), as a float."""
     with mpmath.workdps(dps):
-        return float(mpmath.findroot(lambda x: mp_gazis_det(m, x, w, ratio, eta, dps), mpmath.mpf(x0),
+        return float(mpmath.findroot(lambda x: mp_gazis_det(m, x, w, ratio, eta, dps), secant_start(x0),
                                      tol=mpmath.mpf(10) ** (-2 * dps // 3)))
 
 
 def mp_root_near_w(m, x, w0, ratio, eta, dps=40):
     """The oracle's root in w at fixed x nearest w0."""
     with mpmath.workdps(dps):
-        return float(mpmath.findroot(lambda w: mp_gazis_det(m, x, w, ratio, eta, dps), mpmath.mpf(w0),
+        return float(mpmath.findroot(lambda w: mp_gazis_det(m, x, w, ratio, eta, dps), secant_start(w0),
                                      tol=mpmath.mpf(10) ** (-2 * dps // 3)))
 
 

@@ -19,6 +19,7 @@ import math
 
 import mpmath
 import numpy as np
+from oracles import secant_start
 from scipy import special
 
 
@@ -118,7 +119,7 @@ def mp_gazis_det(x, w, ratio, eta, dps=40):
 def mp_root_near(x0, w, ratio, eta, dps=40):
     """The oracle's root in x at fixed w nearest x0 (mpmath secant from x0), as a float."""
     with mpmath.workdps(dps):
-        return float(mpmath.findroot(lambda x: mp_gazis_det(x, w, ratio, eta, dps), mpmath.mpf(x0),
+        return float(mpmath.findroot(lambda x: mp_gazis_det(x, w, ratio, eta, dps), secant_start(x0),
                                      tol=mpmath.mpf(10) ** (-2 * dps // 3)))
 
 
