@@ -48,11 +48,13 @@ PREDICTOR_TOL = 1e-4
 GAP_FRACTION = 0.2
 #: Largest and smallest continuation step in x = k a. Where a branch bends, the predictor
 #: test sets the step; MAX_STEP holds where it does not (86 % of the steps of L(0,n) to
-#: omega a/c_s = 200 once each branch has its own steps) and bounds how wide a feature
-#: could hide between two samples. 0.25 against the earlier 0.1, on 56 workloads (nu from
-#: -0.9 to 0.49; L(0,n), F(1,n), F(2,n), F(5,n) of the rod to w 60-200, pipes of radius
-#: ratio 0.5-0.95): the same labels and counts, k within 5e-12.
-MAX_STEP = 0.25
+#: omega a/c_s = 200 at 0.1 once each branch had its own steps, 39 % at 0.25) and bounds
+#: how wide a feature could hide between two samples. 0.25 against the earlier 0.1, then
+#: 0.5 against 0.25, each on 56 workloads (nu from -0.9 to 0.49; L(0,n), F(1,n), F(2,n),
+#: F(5,n) of the rod to w 60-200, pipes of radius ratio 0.5-0.95): the same labels and
+#: counts, all converged, k within 5e-12 (0.5: within 2.5e-13). At 0.5 W4 has 65 154
+#: samples against 79 995; 1.0 saves nothing more (the predictor test sets the rest).
+MAX_STEP = 0.5
 MIN_STEP = 1e-13
 #: Branches whose cutoff lies below INCLUDE_FACTOR * w_max + 1 are traced, so that a
 #: backward-wave branch whose cutoff is above the highest frequency asked for, but whose
