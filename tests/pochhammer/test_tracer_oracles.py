@@ -272,3 +272,24 @@ def test_tiny_poisson_ratio_is_traced_and_close_to_nu_zero(nu):
     np.testing.assert_array_equal(tiny.mode, zero.mode)
     np.testing.assert_allclose(tiny.x, zero.x, rtol=1e-6)  # O(nu) apart, or closer
     _check_complete(nu, ws[::6])
+
+
+@pytest.mark.parametrize("nu", [-0.5, 0.3])
+def test_a_query_exactly_at_a_samples_frequency_gets_the_group_velocity_there(nu):
+    """The continuation's samples carry slopes from the iterate before Newton's last step
+    (newton_w_trace's early stop): a root asked for exactly at a sample's omega is
+    evaluated there again, so its slope is the curve's (mpmath, implicit derivative)."""
+    from pochhammer import _tracer as T
+
+    r = r_of(nu)
+    br, _ = T._trace(r, 20.0, rtol=T.RTOL)
+    inner = np.flatnonzero((br.nodes_x > 0.5) & (br.nodes_s != 0.0) & (br.nodes_w < 20.0))
+    picks = inner[np.linspace(0, inner.size - 1, 12).astype(int)]
+    roots = solve_roots(r, br.nodes_w[picks])
+    for q, j in enumerate(picks):
+        at = np.flatnonzero((roots.query == q) & (roots.x == br.nodes_x[j]))
+        assert at.size == 1, (nu, j)  # the sample itself is the root
+        i = int(at[0])
+        ref = float(group_mp(roots.x[i], roots.w[i], r))
+        assert abs(roots.slope[i] - ref) <= 1e-11 * max(abs(ref), 1e-3), (nu, j, roots.slope[i], ref)
+        assert roots.converged[i] and roots.residual[i] <= 1e-14
