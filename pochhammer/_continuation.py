@@ -32,7 +32,8 @@ STATUS_STEP_UNDERFLOW = 2  # the step fell below h_min: two roots could not be t
 STATUS_RUNAWAY = 3        # a branch never left the frequency window
 
 #: The functions compiled per family (each evaluates det3, or calls one that does).
-GENERIC = ("newton_w", "newton_w_trace", "trace", "_gap_ok", "trace_each", "verify_each", "_branch_w", "_extremum", "branch_nodes",
+GENERIC = ("newton_w", "newton_w_trace", "trace", "_gap_ok", "trace_each", "verify_each", "_branch_w", "_extremum",
+           "branch_nodes",
            "_solve_on_interval", "solve_queries", "values_at_x", "ab_rounding")
 
 

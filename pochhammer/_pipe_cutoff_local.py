@@ -41,7 +41,7 @@ import math
 import numba
 import numpy as np
 
-from ._cutoff_local import GAUSS_CHECK_NODES, GAUSS_NODES, LOCAL_MAX_X_RATIO
+from ._cutoff_local import _EPS, _T5, _T8, _W5, _W8, LOCAL_MAX_X_RATIO  # the same Gauss rules
 from ._pipe_longitudinal import _HEADER, combine_pipe_l, fundamental_values_mp, pipe_det, pipe_values
 
 __all__ = ["PIPE_LOCAL_ULPS", "VALUE_TABLE_ULPS", "DERIVATIVE_TABLE_ULPS", "K0_DPS", "FACTOR_DOUBLE_REL",
@@ -71,16 +71,6 @@ K0_DPS = 36
 #: this fraction it takes at most a twentieth of rtol.)
 FACTOR_DOUBLE_REL = 0.1
 
-_EPS = 2.220446049250313e-16
-
-
-def _nodes(n):
-    t, wt = np.polynomial.legendre.leggauss(n)
-    return 0.5 * (t + 1.0), 0.5 * wt
-
-
-_T8, _W8 = _nodes(GAUSS_NODES)
-_T5, _W5 = _nodes(GAUSS_CHECK_NODES)
 
 
 @numba.njit(cache=True)
