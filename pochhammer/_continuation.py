@@ -94,8 +94,8 @@ def newton_w(x, w0, r, form, tab, tol, maxit):
 #: tolerance. The sample's slope then comes from the iterate before that last step, so it
 #: is good to about EARLY_STEP relative (its w to the tolerance, as before); the slopes
 #: only seed the root queries' Newton iterations and the next step's predictor, and
-#: every returned root is evaluated again. Saves 15 % of the trace's evaluations at W4
-#: (2.37 -> 2.00 a sample).
+#: every returned root is evaluated again. At W4 (counted, MAX_STEP 0.5): the same
+#: samples, 2.65 -> 2.17 determinant evaluations a sample.
 EARLY_STEP = 1e-11
 EARLY_MARGIN = 1e-2
 

@@ -72,7 +72,6 @@ K0_DPS = 36
 FACTOR_DOUBLE_REL = 0.1
 
 
-
 @numba.njit(cache=True)
 def _value_errors(c, v, wall):
     """(envelopes, errors / eps) of the 8 fundamental values of one field at c (mode 0):
