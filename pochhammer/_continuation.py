@@ -91,10 +91,11 @@ def newton_w(x, w0, r, form, tab, tol, maxit):
 #: newton_w_trace: the continuation's Newton iteration stops one evaluation early where
 #: its convergence is plainly quadratic: after a step s_k below EARLY_STEP (relative),
 #: if the next step it predicts, s_k^3 / s_(k-1)^2, is below EARLY_MARGIN times the
-#: tolerance. The sample's slope then comes from the iterate before that last step, so it
-#: is good to about EARLY_STEP relative (its w to the tolerance, as before); the slopes
-#: only seed the root queries' Newton iterations and the next step's predictor, and
-#: every returned root is evaluated again. At W4 (counted, MAX_STEP 0.5): the same
+#: tolerance. The sample's w is then as good as before, but its slope comes from the
+#: iterate before that last step: off by that step times d(dw/dx)/dw there (up to 1e-8
+#: relative at W4, where the slope is small or a neighbour close). The slopes only seed
+#: the root queries' Newton iterations and the next step's predictor, and every
+#: returned root is evaluated again. At W4 (counted, MAX_STEP 0.5): the same
 #: samples, 2.65 -> 2.17 determinant evaluations a sample.
 EARLY_STEP = 1e-11
 EARLY_MARGIN = 1e-2
