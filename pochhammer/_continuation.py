@@ -32,8 +32,7 @@ STATUS_STEP_UNDERFLOW = 2  # the step fell below h_min: two roots could not be t
 STATUS_RUNAWAY = 3        # a branch never left the frequency window
 
 #: The functions compiled per family (each evaluates det3, or calls one that does).
-GENERIC = ("newton_w", "newton_w_trace", "trace", "_gap_ok", "trace_each", "verify_each", "_branch_w", "_extremum",
-           "branch_nodes",
+GENERIC = ("newton_w", "trace", "_gap_ok", "trace_each", "verify_each", "_branch_w", "_extremum", "branch_nodes",
            "_solve_on_interval", "solve_queries", "values_at_x", "ab_rounding")
 
 
@@ -69,43 +68,22 @@ SEED_TOL = 1e-7
 X_SLACK = 1e-9
 
 
-def newton_w(x, w0, r, form, tab, tol, maxit):
-    """Root in w at fixed x from w0. Returns (w, converged, dw/dx, backward error)."""
-    w = w0
-    best_w, best_step, best_s = w0, math.inf, math.nan
-    for _ in range(maxit):
-        D, Dx, Dw = det3(x, w, r, form, tab)
-        if Dw == 0.0 or not math.isfinite(D) or not math.isfinite(Dw):
-            return w, False, math.nan, math.nan
-        step = D / Dw
-        if abs(step) < best_step:
-            best_w, best_step, best_s = w, abs(step), -Dx / Dw
-        w -= step
-        if abs(step) <= tol * max(1.0, abs(w)):
-            return w, True, -Dx / Dw, abs(step) / max(abs(w), 1e-300)
-    if maxit >= NOISE_MIN_ITER and best_step <= NOISE_STEP * max(1.0, abs(best_w)):
-        return best_w, True, best_s, best_step / max(abs(best_w), 1e-300)
-    return w, False, math.nan, math.nan
-
-
-#: newton_w_trace: the continuation's Newton iteration stops one evaluation early where
-#: its convergence is plainly quadratic: after a step s_k below EARLY_STEP (relative),
-#: if the next step it predicts, s_k^3 / s_(k-1)^2, is below EARLY_MARGIN times the
-#: tolerance. The sample's w is then as good as before, but its slope comes from the
-#: iterate before that last step: off by that step times d(dw/dx)/dw there (up to 1e-8
-#: relative at W4, where the slope is small or a neighbour close). The slopes only seed
-#: the root queries' Newton iterations and the next step's predictor, and every
-#: returned root is evaluated again. At W4 (counted, MAX_STEP 0.5): the same
-#: samples, 2.65 -> 2.17 determinant evaluations a sample.
+#: newton_w's early stop (``early``, the continuation's samples): the iteration stops one
+#: evaluation early where its convergence is plainly quadratic: after a step s_k below
+#: EARLY_STEP (relative), if the next step it predicts, s_k^3 / s_(k-1)^2, is below
+#: EARLY_MARGIN times the tolerance. The sample's w is then as good as before, but its
+#: slope comes from the iterate before that last step: off by that step times
+#: d(dw/dx)/dw there (up to 1e-8 relative at W4, where the slope is small or a neighbour
+#: close). The slopes only seed the root queries' Newton iterations and the next step's
+#: predictor, and every returned root is evaluated again. At W4 (counted, MAX_STEP 0.5):
+#: the same samples, 2.65 -> 2.17 determinant evaluations a sample.
 EARLY_STEP = 1e-11
 EARLY_MARGIN = 1e-2
 
 
-@numba.njit(cache=True)
-def newton_w_trace(x, w0, r, form, tab, tol, maxit):
-    """:func:`newton_w` for the continuation's samples, with its early stop
-    (EARLY_STEP, EARLY_MARGIN). Returns (w, converged, dw/dx, relative step or its
-    prediction)."""
+def newton_w(x, w0, r, form, tab, tol, maxit, early=False):
+    """Root in w at fixed x from w0. Returns (w, converged, dw/dx, backward error: with
+    ``early``, the early stop's predicted next step where it stopped so)."""
     w = w0
     best_w, best_step, best_s = w0, math.inf, math.nan
     prev = math.inf
@@ -121,7 +99,7 @@ def newton_w_trace(x, w0, r, form, tab, tol, maxit):
         scale = max(1.0, abs(w))
         if a <= tol * scale:
             return w, True, -Dx / Dw, a / max(abs(w), 1e-300)
-        if prev < math.inf and a <= EARLY_STEP * scale and a * a * a <= EARLY_MARGIN * tol * scale * prev * prev:
+        if early and prev < math.inf and a <= EARLY_STEP * scale and a * a * a <= EARLY_MARGIN * tol * scale * prev * prev:
             return w, True, -Dx / Dw, a * a * a / (prev * prev) / max(abs(w), 1e-300)
         prev = a
     if maxit >= NOISE_MIN_ITER and best_step <= NOISE_STEP * max(1.0, abs(best_w)):
@@ -407,7 +385,7 @@ def trace_each(r, form, x_start, w_start, slope_start, curv_start, pre_x, pre_w,
                     # and slopes), closer than the quadratic predictor the step control
                     # measures against: one Newton step fewer where the steps are long
                     w_start_n, _ = _hermite(xn, xs[n - 2], xs[n - 1], W[n - 2], W[n - 1], S[n - 2], S[n - 1])
-                wn, conv, sn, _ = newton_w_trace(xn, w_start_n, r, form, tab, newton_tol, maxit)
+                wn, conv, sn, _ = newton_w(xn, w_start_n, r, form, tab, newton_tol, maxit, True)
             err = abs(wn - wp) / pred_tol if conv else math.inf
             # every branch has w > 0 for k > 0 (Newton can land on the mirror -w)
             ok = conv and wn > 0.0
@@ -588,7 +566,7 @@ def _solve_on_interval(wt, x0, x1, w0, w1, s0, s1, r, form, tab, rtol, newton_to
         if x0 == 0.0:  # a cutoff: exact, from the k = 0 factors
             return x0, s0, True, 0.0, math.nan
         # a sample is a root in w to newton_tol, but its slope may come from the iterate
-        # before Newton's last step (newton_w_trace): slope, residual and bound taken here
+        # before Newton's last step (newton_w's early stop): slope, residual and bound taken here
         D, Dx, Dw, nz = det3n(x0, wt, r, form, tab)
         if Dw != 0.0 and math.isfinite(D):
             return x0, -Dx / Dw, True, _backward_error(x0, wt, D, Dx, Dw), nz

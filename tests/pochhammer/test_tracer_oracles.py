@@ -277,7 +277,7 @@ def test_tiny_poisson_ratio_is_traced_and_close_to_nu_zero(nu):
 @pytest.mark.parametrize("nu", [-0.5, 0.3])
 def test_a_query_exactly_at_a_samples_frequency_gets_the_group_velocity_there(nu):
     """The continuation's samples carry slopes from the iterate before Newton's last step
-    (newton_w_trace's early stop): a root asked for exactly at a sample's omega is
+    (newton_w's early stop): a root asked for exactly at a sample's omega is
     evaluated there again, so its slope is the curve's (mpmath, implicit derivative)."""
     from pochhammer import _tracer as T
 
