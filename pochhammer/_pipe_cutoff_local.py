@@ -139,27 +139,40 @@ def _d_prime(X, w, r, a, tab, with_bound):
 
 
 @numba.njit(cache=True)
+def _gauss(X, w, r, a, tab, t, wt, with_bound):
+    """(sum of wt D' at t X, the same of D's rounding bounds / eps, ok) over one rule."""
+    g = 0.0
+    n = 0.0
+    for i in range(t.shape[0]):
+        d, e, ok = _d_prime(t[i] * X, w, r, a, tab, with_bound)
+        if not ok:
+            return math.nan, math.inf, False
+        g += wt[i] * d
+        n += wt[i] * e
+    return g, n, True
+
+
+@numba.njit(cache=True)
 def _mean_slope(X, w, r, a, tab, t8, w8, t5, w5, with_bound):
     """(G, its rounding bound / eps, quadrature error, ok): G the mean of D' over [0, X]
     at fixed w by Gauss-Legendre (the quadrature error from the difference to t5's rule,
     only ``with_bound``)."""
-    g8 = 0.0
-    n8 = 0.0
-    for i in range(t8.shape[0]):
-        d, n, ok = _d_prime(t8[i] * X, w, r, a, tab, with_bound)
-        if not ok:
-            return math.nan, math.inf, math.inf, False
-        g8 += w8[i] * d
-        n8 += w8[i] * n
+    g8, n8, ok = _gauss(X, w, r, a, tab, t8, w8, with_bound)
+    if not ok:
+        return math.nan, math.inf, math.inf, False
     if not with_bound:
         return g8, 0.0, 0.0, True
-    g5 = 0.0
-    for i in range(t5.shape[0]):
-        d, _, ok = _d_prime(t5[i] * X, w, r, a, tab, False)
-        if not ok:
-            return math.nan, math.inf, math.inf, False
-        g5 += w5[i] * d
+    g5, _, ok = _gauss(X, w, r, a, tab, t5, w5, False)
+    if not ok:
+        return math.nan, math.inf, math.inf, False
     return g8, n8, abs(g8 - g5), True
+
+
+@numba.njit(cache=True)
+def _bound(ulps, err0, X, nG, qerr, den):
+    """A root's relative bound: D(w, 0)'s error ``err0`` and G's rounding (``nG`` / eps)
+    scaled by ``ulps``, plus G's quadrature error, over |x D_x| (``den``)."""
+    return (ulps * (err0 + _EPS * X * nG) + X * qerr) / den
 
 
 @numba.njit(cache=True)
@@ -181,7 +194,7 @@ def _local_newton(x, w, r, tab, D0, err0, rtol, maxiter, ulps, t8, w8, t5, w5):
         if not ok or Dx == 0.0 or not math.isfinite(F):
             return x, Dx, Dw, F, math.inf, False
         if it == 0:
-            bound = (ulps * (err0 + _EPS * X * nG) + X * qerr) / abs(x * Dx)
+            bound = _bound(ulps, err0, X, nG, qerr, abs(x * Dx))
         step = F / Dx
         x -= step
         if abs(step) <= max(1e-3 * rtol, bound) * abs(x):
@@ -189,7 +202,7 @@ def _local_newton(x, w, r, tab, D0, err0, rtol, maxiter, ulps, t8, w8, t5, w5):
             G, nG, qerr, ok = _mean_slope(X, w, r, a, tab, t8, w8, t5, w5, True)
             if not ok:
                 return x, Dx, Dw, F, math.inf, False
-            bound = (ulps * (err0 + _EPS * X * nG) + X * qerr) / abs(x * Dx)
+            bound = _bound(ulps, err0, X, nG, qerr, abs(x * Dx))
             return x, Dx, Dw, F, bound, True
     return x, Dx, Dw, F, math.inf, False
 
@@ -207,7 +220,7 @@ def _slope_bound(x, w, r, tab, ulps, t8, w8, t5, w5):
     den = abs(x * Dx)
     if not ok or not den > 0.0:
         return math.inf
-    return (ulps * _EPS * X * nG + X * qerr) / den
+    return _bound(ulps, 0.0, X, nG, qerr, den)
 
 
 def _factors_double(w: float, r: float, tab):
