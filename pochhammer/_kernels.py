@@ -27,7 +27,7 @@ from ._continuation import (STATUS_CAPACITY, STATUS_OK, STATUS_RUNAWAY,  # noqa:
 from ._determinant import combine, combine_ab, combine_nu0, combine_nu0_ab, term_sum, term_sum_nu0
 from ._flexural import combine_flexural, combine_flexural_ab, flexural_entries
 from ._pipe_flexural import pipe_f_det
-from ._pipe_longitudinal import pipe_det
+from ._pipe_longitudinal import pipe_det, pipe_det_noise
 from ._pipe_thin import thin_det
 
 FORM_GENERAL = 0  # the bracket of Eq. (1) as in _determinant.combine
@@ -158,7 +158,9 @@ def det_pipe_thin(x, w, r, form, tab):
 
 @numba.njit(cache=True)
 def det_pipe_l_noise(x, w, r, form, tab):
-    return _no_noise(*det_pipe_l(x, w, r, form, tab))
+    """:func:`det_pipe_l` with its root-resolution bound from the same table values
+    (pipe_det_noise), which the root queries take from their last evaluation."""
+    return pipe_det_noise(x, w, r, tab, form == FORM_PIPE_L_NU0)
 
 
 @numba.njit(cache=True)

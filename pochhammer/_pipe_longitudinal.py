@@ -52,8 +52,8 @@ from numba.extending import register_jitable
 from ._bessel_table import PIECE_WIDTH, _clenshaw, table_frame
 from ._mp_bessel import ik_n1_n, jy_n1_n
 
-__all__ = ["SWITCH_TH", "pipe_table", "pipe_det", "mp_pipe_determinant", "pipe_cutoffs",
-           "combine_pipe_l"]
+__all__ = ["SWITCH_TH", "pipe_table", "pipe_det", "pipe_det_noise", "mp_pipe_determinant", "pipe_cutoffs",
+           "combine_pipe_l", "combine_pipe_l_ab"]
 
 #: The (I0, K0) pair replaces the fundamental pair where t (1 - eta) reaches this (at the
 #: first table piece boundary beyond it): there the fundamental determinant's rounding is
@@ -238,30 +238,33 @@ def pipe_det(x, w, r, tab, nu0):
 
 
 @register_jitable
-def _pair_columns(x, w, XB, a, cx, cw, F):
-    """P-field column (c = A) of one radial function: entries (rr_a, rz_a, rr_b, rz_b)
-    and their x- and w-partials; F = (F, F' at a; F, F' at 1; their c-derivatives)."""
+def _pair_columns(x, XB, a, cx, cw, dxb, F):
+    """P-field column (c = A) of one radial function: entries (rr_a, rz_a, rr_b, rz_b),
+    their x-partials and their partials along a direction in which c changes by ``cw``
+    and XB = x^2 - B by ``dxb`` (the w-partial: 2 r w, -2 w); F = (F, F' at a; F, F' at
+    1; their c-derivatives)."""
     Fa, Fpa, Fb, Fpb, dFa, dFpa, dFb, dFpb = F
     ga = XB * dFa - 2.0 * dFpa / a
     gb = XB * dFb - 2.0 * dFpb
     return ((XB * Fa - 2.0 * Fpa / a, 2.0 * x * Fpa, XB * Fb - 2.0 * Fpb, 2.0 * x * Fpb),
             (4.0 * x * Fa + ga * cx, 2.0 * Fpa + 2.0 * x * dFpa * cx,
              4.0 * x * Fb + gb * cx, 2.0 * Fpb + 2.0 * x * dFpb * cx),
-            (-2.0 * w * Fa + ga * cw, 2.0 * x * dFpa * cw, -2.0 * w * Fb + gb * cw,
+            (dxb * Fa + ga * cw, 2.0 * x * dFpa * cw, dxb * Fb + gb * cw,
              2.0 * x * dFpb * cw))
 
 
 @register_jitable
-def _sv_columns(x, w, XB, B, a, cx, cw, G):
-    """SV-field column (c = B) of one radial function, as :func:`_pair_columns`."""
+def _sv_columns(x, XB, B, a, cx, cw, dxb, G):
+    """SV-field column (c = B) of one radial function, as :func:`_pair_columns` (``cw``
+    the change of B, which its entries also carry explicitly)."""
     Ga, Gpa, Gb, Gpb, dGa, dGpa, dGb, dGpb = G
     ha = dGpa / a + Ga + B * dGa  # d/dB of (G'/r + B G) at r = a
     hb = dGpb + Gb + B * dGb
     return ((-2.0 * x * (Gpa / a + B * Ga), XB * Gpa, -2.0 * x * (Gpb + B * Gb), XB * Gpb),
             (-2.0 * (Gpa / a + B * Ga) - 2.0 * x * ha * cx, 4.0 * x * Gpa + XB * dGpa * cx,
              -2.0 * (Gpb + B * Gb) - 2.0 * x * hb * cx, 4.0 * x * Gpb + XB * dGpb * cx),
-            (-2.0 * x * ha * cw, -2.0 * w * Gpa + XB * dGpa * cw,
-             -2.0 * x * hb * cw, -2.0 * w * Gpb + XB * dGpb * cw))
+            (-2.0 * x * ha * cw, dxb * Gpa + XB * dGpa * cw,
+             -2.0 * x * hb * cw, dxb * Gpb + XB * dGpb * cw))
 
 
 @register_jitable
@@ -275,7 +278,61 @@ def _modified_pair(a, t, v):
 
 
 @register_jitable
-def combine_pipe_l(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0=False, noise=False):
+def _l_columns(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0, dA, dB, dxb):
+    """The four columns (entries, x-partials, partials along a direction in which A
+    changes by ``dA``, B by ``dB`` and XB = x^2 - B by ``dxb``) and the factor of the
+    basis change; see :func:`combine_pipe_l` for the arguments."""
+    X = x * x
+    B = w * w - X
+    A = r * w * w - X
+    XB = X - B
+    # the A pair (P field): c = A, dc/dx = -2x
+    if modA == 0:
+        y1, q1, y2, p2, dy1, dq1, dy2, dp2 = vA
+        if nu0:
+            u, du, cx = y1 + q1, dy1 + dq1, -2.0 * x
+            c0 = ((-2.0, 0.0, -2.0 * u, 2.0 * x * q1),
+                  (0.0, 0.0, -2.0 * du * cx, 2.0 * q1 + 2.0 * x * dq1 * cx),
+                  (0.0, 0.0, -2.0 * du * dA, 2.0 * x * dq1 * dA))
+        else:
+            c0 = _pair_columns(x, XB, a, -2.0 * x, dA, dxb, (1.0, 0.0, y1, A * q1, 0.0, 0.0, dy1, q1 + A * dq1))
+        c1 = _pair_columns(x, XB, a, -2.0 * x, dA, dxb, (0.0, 1.0, y2, p2, 0.0, 0.0, dy2, dp2))
+        fac = 1.0
+    else:
+        Fi, Fk = _modified_pair(a, tA, vA)
+        c0 = _pair_columns(x, XB, a, -2.0 * x, dA, dxb, Fi)
+        c1 = _pair_columns(x, XB, a, -2.0 * x, dA, dxb, Fk)
+        fac = -a  # det of the basis change [y1, y2] = [I0, K0] T
+        if nu0:
+            fac = fac / A
+    # the B pair (SV field): c = B, dc/dx = -2x
+    cx = -2.0 * x
+    if modB == 0:
+        y1, q1, y2, p2, dy1, dq1, dy2, dp2 = vB
+        # SV(y1) / B, with y1'/B = q1: at r = a (-2x, 0); at r = 1 (-2x (q1 + y1), (x^2 - B) q1)
+        u = q1 + y1
+        du = dq1 + dy1
+        c2 = ((-2.0 * x, 0.0, -2.0 * x * u, XB * q1),
+              (-2.0, 0.0, -2.0 * u - 2.0 * x * du * cx, 4.0 * x * q1 + XB * dq1 * cx),
+              (0.0, 0.0, -2.0 * x * du * dB, dxb * q1 + XB * dq1 * dB))
+        c3 = _sv_columns(x, XB, B, a, cx, dB, dxb, (0.0, 1.0, y2, p2, 0.0, 0.0, dy2, dp2))
+    else:
+        Gi, Gk = _modified_pair(a, tB, vB)
+        c2 = _sv_columns(x, XB, B, a, cx, dB, dxb, Gi)
+        c3 = _sv_columns(x, XB, B, a, cx, dB, dxb, Gk)
+        fac = fac * (-a / B)  # [SV(y1)/B, SV(y2)] = [SV(I0), SV(K0)] T', det T' = -a / B > 0
+    return c0, c1, c2, c3, fac
+
+
+@register_jitable
+def _d_along(c0, c1, c2, c3, row):
+    """The partial of the 4x4's determinant whose column partials are in ``row``."""
+    return (_det4(c0[row], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[row], c2[0], c3[0])
+            + _det4(c0[0], c1[0], c2[row], c3[0]) + _det4(c0[0], c1[0], c2[0], c3[row]))
+
+
+@register_jitable
+def combine_pipe_l(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0=False):
     """Determinant D of the pipe's L(0,n) matrix and its partials (D, D_x, D_w).
 
     ``vA``/``vB``: the 8 values of the A and B pair. ``mod`` 0: the fundamental pair
@@ -284,60 +341,37 @@ def combine_pipe_l(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0=False, noise=Fals
     set), t = sqrt(-c). With ``nu0`` (only for r = 1/2, nu = 0) D / A: there the
     plane wave omega = c_p k (u_z uniform, A = 0) is an exact mode of every radius ratio,
     and the column P(y1) is A times (-2, 0, -2 (y1 + y1'/A), 2 x y1'/A) exactly; the
-    tracer adds that line in closed form. With ``noise``, returns (D, D_x, P) instead,
-    P the permanent of |M| (times the same factor), which bounds the change of D that
-    relative perturbations of its entries cause. Plain arithmetic only, so one formula
-    serves Numba and mpmath.
+    tracer adds that line in closed form. Plain arithmetic only, so one formula serves
+    Numba and mpmath.
     """
-    X = x * x
-    B = w * w - X
-    A = r * w * w - X
-    XB = X - B
-    # the A pair (P field): c = A, dc/dx = -2x, dc/dw = 2 r w
-    if modA == 0:
-        y1, q1, y2, p2, dy1, dq1, dy2, dp2 = vA
-        if nu0:
-            u, du, cx, cw = y1 + q1, dy1 + dq1, -2.0 * x, 2.0 * r * w
-            c0 = ((-2.0, 0.0, -2.0 * u, 2.0 * x * q1),
-                  (0.0, 0.0, -2.0 * du * cx, 2.0 * q1 + 2.0 * x * dq1 * cx),
-                  (0.0, 0.0, -2.0 * du * cw, 2.0 * x * dq1 * cw))
-        else:
-            c0 = _pair_columns(x, w, XB, a, -2.0 * x, 2.0 * r * w,
-                               (1.0, 0.0, y1, A * q1, 0.0, 0.0, dy1, q1 + A * dq1))
-        c1 = _pair_columns(x, w, XB, a, -2.0 * x, 2.0 * r * w, (0.0, 1.0, y2, p2, 0.0, 0.0, dy2, dp2))
-        fac = 1.0
-    else:
-        Fi, Fk = _modified_pair(a, tA, vA)
-        c0 = _pair_columns(x, w, XB, a, -2.0 * x, 2.0 * r * w, Fi)
-        c1 = _pair_columns(x, w, XB, a, -2.0 * x, 2.0 * r * w, Fk)
-        fac = -a  # det of the basis change [y1, y2] = [I0, K0] T
-        if nu0:
-            fac = fac / A
-    # the B pair (SV field): c = B, dc/dx = -2x, dc/dw = 2w
-    cx, cw = -2.0 * x, 2.0 * w
-    if modB == 0:
-        y1, q1, y2, p2, dy1, dq1, dy2, dp2 = vB
-        # SV(y1) / B, with y1'/B = q1: at r = a (-2x, 0); at r = 1 (-2x (q1 + y1), (x^2 - B) q1)
-        u = q1 + y1
-        du = dq1 + dy1
-        c2 = ((-2.0 * x, 0.0, -2.0 * x * u, XB * q1),
-              (-2.0, 0.0, -2.0 * u - 2.0 * x * du * cx, 4.0 * x * q1 + XB * dq1 * cx),
-              (0.0, 0.0, -2.0 * x * du * cw, -2.0 * w * q1 + XB * dq1 * cw))
-        c3 = _sv_columns(x, w, XB, B, a, cx, cw, (0.0, 1.0, y2, p2, 0.0, 0.0, dy2, dp2))
-    else:
-        Gi, Gk = _modified_pair(a, tB, vB)
-        c2 = _sv_columns(x, w, XB, B, a, cx, cw, Gi)
-        c3 = _sv_columns(x, w, XB, B, a, cx, cw, Gk)
-        fac = fac * (-a / B)  # [SV(y1)/B, SV(y2)] = [SV(I0), SV(K0)] T', det T' = -a / B > 0
+    # (the entries depend on w only through A, B and XB: dA/dw = 2 r w, dB/dw = 2 w)
+    c0, c1, c2, c3, fac = _l_columns(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0,
+                                     2.0 * r * w, 2.0 * w, -2.0 * w)
     D = _det4(c0[0], c1[0], c2[0], c3[0])
-    Dx = (_det4(c0[1], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[1], c2[0], c3[0])
-          + _det4(c0[0], c1[0], c2[1], c3[0]) + _det4(c0[0], c1[0], c2[0], c3[1]))
-    if noise:  # the permanent of |M|: what rounding of the entries can change D by
-        return fac * D, fac * Dx, fac * _perm4(c0[0], c1[0], c2[0], c3[0])
-    Dw = (_det4(c0[2], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[2], c2[0], c3[0])
-          + _det4(c0[0], c1[0], c2[2], c3[0]) + _det4(c0[0], c1[0], c2[0], c3[2]))
+    Dx = _d_along(c0, c1, c2, c3, 1)
+    Dw = _d_along(c0, c1, c2, c3, 2)
     # the basis change only scales D (its sign kept); its derivative drops out of D / D_w
     return fac * D, fac * Dx, fac * Dw
+
+
+@register_jitable
+def combine_pipe_l_ab(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0):
+    """(D, D_x, D_w, P, D_A, D_B) of :func:`combine_pipe_l`, P the permanent of |M| (what
+    relative rounding of the entries can change D by),
+    D_A the partial in A = r w^2 - x^2 at fixed x and B, D_B the partial in B = w^2 - x^2
+    at fixed x and A (so XB = x^2 - B changes by -1), each times the same factor; D_w =
+    2 w (r D_A + D_B). D and D_x are combine_pipe_l's, bit for bit. (Of the basis
+    change's scale only D's own factor is kept: its derivative times D vanishes at a
+    root, where these partials are used.)"""
+    c0, c1, c2, c3, fac = _l_columns(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0, 1.0, 0.0, 0.0)
+    D = _det4(c0[0], c1[0], c2[0], c3[0])
+    Dx = _d_along(c0, c1, c2, c3, 1)
+    # only the P columns change with A alone
+    D_A = _det4(c0[2], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[2], c2[0], c3[0])
+    b0, b1, b2, b3, _ = _l_columns(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0, 0.0, 1.0, -1.0)
+    D_B = _d_along(b0, b1, b2, b3, 2)
+    P = _perm4(c0[0], c1[0], c2[0], c3[0])
+    return fac * D, fac * Dx, 2.0 * w * fac * (r * D_A + D_B), fac * P, fac * D_A, fac * D_B
 
 
 @register_jitable
@@ -443,29 +477,50 @@ def _perm4(c0, c1, c2, c3):
             + _abs_minor(c1, c3, 0) * _abs_minor(c0, c2, 2) + _abs_minor(c2, c3, 0) * _abs_minor(c0, c1, 2))
 
 
-#: Scale of the root-resolution bound (pipe_root_noise), in units of the double epsilon.
-#: Calibrated against mpmath roots of the independent Gazis determinant (thin walls
-#: eta 0.8-0.99, nu 0.3 and -0.9, 88 roots): the bound with 20 was 16-50x the actual
-#: error; 4 keeps it at least 3x above every error measured.
+#: Scale of the entries' term of the root-resolution bound (pipe_det_noise), in units of
+#: the double epsilon. Calibrated against mpmath roots of the independent Gazis
+#: determinant (thin walls eta 0.8-0.99, nu 0.3 and -0.9, 88 roots): the bound with 20
+#: was 16-50x the actual error; 4 keeps it at least 3x above every error measured.
 VALUE_ULPS = 4.0
+#: Scale (units of the double epsilon) of the bound's A-and-B term, the roots' change
+#: under one unit of rounding of A = r w^2 - x^2 and B = w^2 - x^2 (|D_A| (|r w^2| + x^2)
+#: + |D_B| (w^2 + x^2)) / |x D_x|. Near a cutoff (k -> 0) it grows as 1 / k^2, and the
+#: errors there exceed what one unit explains: the Bessel values near their zeros are
+#: good to their table's absolute accuracy only, which the term stands for. Calibrated
+#: against the independent Gazis oracle's roots just above the cutoffs (f / f_c - 1 =
+#: 1e-8 to 1e-2; 9 pipes, nu -0.95 to 0.49, eta 0.1 to 0.85, 122 roots): every error is
+#: at most a third of the bound (up to 9 times one unit of this term).
+PIPE_L_AB_ULPS = 30.0
+
+
+@numba.njit(cache=True)
+def pipe_det_noise(x, w, r, tab, nu0):
+    """(D, D_x, D_w) of :func:`pipe_det` at one point (D and D_x bit for bit, D_w to
+    rounding) and the relative resolution in x at fixed w of a root there that the
+    double-precision determinant gives: eps (VALUE_ULPS perm|M| + PIPE_L_AB_ULPS (|D_A|
+    (|r w^2| + x^2) + |D_B| (w^2 + x^2))) / |x D_x|, from the same table values
+    (combine_pipe_l_ab: D_A, D_B analytic). Thin walls and strongly negative Poisson
+    ratios lose digits to cancellation between the rows of the two surfaces, roots next
+    to a cutoff as 1 / k^2; the tracer resolves such roots again. Infinite where it
+    cannot be formed (outside the table, or D_x = 0)."""
+    a = tab[0, _HEADER, 0, 0]
+    X = x * x
+    u = w * w
+    mA, tA, vA = pipe_values(r * u - X, tab)
+    mB, tB, vB = pipe_values(u - X, tab)
+    if mA < 0 or mB < 0:
+        return math.nan, math.nan, math.nan, math.inf
+    D, Dx, Dw, P, D_A, D_B = combine_pipe_l_ab(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0)
+    den = abs(x * Dx)
+    n = VALUE_ULPS * abs(P) + PIPE_L_AB_ULPS * (abs(D_A) * (abs(r * u) + X) + abs(D_B) * (u + X))
+    v = 2.220446049250313e-16 * n / den if den > 0.0 else math.inf
+    return D, Dx, Dw, v if math.isfinite(v) else math.inf
 
 
 @numba.njit(cache=True)
 def pipe_root_noise(x, w, r, tab, nu0):
-    """Relative uncertainty of the roots x at fixed w that the double-precision
-    determinant can resolve: VALUE_ULPS * eps * perm|M| / |x D_x| at each (x, w).
-    (Thin walls and strongly negative Poisson ratios lose digits to cancellation between
-    the rows of the two surfaces; the tracer polishes such roots in mpmath.)"""
-    a = tab[0, _HEADER, 0, 0]
+    """:func:`pipe_det_noise`'s resolution bound at each (x, w) (arrays)."""
     out = np.empty(x.shape[0])
     for i in range(x.shape[0]):
-        X = x[i] * x[i]
-        mA, tA, vA = pipe_values(r * w[i] * w[i] - X, tab)
-        mB, tB, vB = pipe_values(w[i] * w[i] - X, tab)
-        if mA < 0 or mB < 0:
-            out[i] = math.inf
-            continue
-        _, Dx, P = combine_pipe_l(x[i], w[i], r, a, mA, tA, vA, mB, tB, vB, nu0, True)
-        den = abs(x[i] * Dx)
-        out[i] = VALUE_ULPS * 2.220446049250313e-16 * abs(P) / den if den > 0.0 else math.inf
+        out[i] = pipe_det_noise(x[i], w[i], r, tab, nu0)[3]
     return out

@@ -750,18 +750,17 @@ def noisy_shift(noise: float, floor: float = MPMATH_MAX_SHIFT) -> float:
     return max(floor, NOISY_SHIFT_FACTOR * noise) if math.isfinite(noise) else floor
 
 
-#: Weights (units of the double epsilon) of _continuation.ab_rounding, the roots' change
-#: under one unit of rounding of A = r w^2 - x^2 and B = w^2 - x^2, in a pipe's
+#: Weight (units of the double epsilon) of _continuation.ab_rounding, the roots' change
+#: under one unit of rounding of A = r w^2 - x^2 and B = w^2 - x^2, in a pipe's F(m,n)
 #: root-resolution bound (root_noise; the entries' own rounding, VALUE_ULPS of
-#: _pipe_longitudinal and _pipe_flexural, is the other term). Near a cutoff (k -> 0) both
-#: grow as 1 / k^2, and the errors there exceed what one unit explains: the Bessel values
-#: near their zeros are good to their table's absolute accuracy only, which the term
-#: stands for. Calibrated against the independent Gazis oracles' roots just above the
-#: cutoffs (f / f_c - 1 = 1e-8 to 1e-2; 9 pipes, nu -0.95 to 0.49, eta 0.1 to 0.85,
-#: L(0,n) and F(m,n) up to m = 8; 122 and 902 roots): every error is at most a third of
-#: the bound (the L(0,n) errors are up to 9 times one unit of this term, the F(m,n)
-#: errors up to 43 times it where the entries' term does not cover them).
-PIPE_L_AB_ULPS = 30.0
+#: _pipe_flexural, is the other term; L(0,n)'s is _pipe_longitudinal.PIPE_L_AB_ULPS).
+#: Near a cutoff (k -> 0) both grow as 1 / k^2, and the errors there exceed what one
+#: unit explains: the Bessel values near their zeros are good to their table's absolute
+#: accuracy only, which the term stands for. Calibrated against the independent Gazis
+#: oracle's roots just above the cutoffs (f / f_c - 1 = 1e-8 to 1e-2; 9 pipes, nu -0.95
+#: to 0.49, eta 0.1 to 0.85, F(m,n) up to m = 8; 902 roots): every error is at most a
+#: third of the bound (up to 43 times one unit of this term where the entries' term
+#: does not cover them).
 PIPE_F_AB_ULPS = 120.0
 #: ... and the factor on a pipe's F(m,n) entries' term (pipe_f_root_noise, calibrated
 #: away from cutoffs at VALUE_ULPS = 5): just above F(3,n)'s cutoffs (nu 0.3, eta 0.5)
@@ -777,11 +776,10 @@ def root_noise(x, w, r, form, tab):
     if form >= K.FORM_PIPE_THIN:  # (no Bessel values, nor A and B, to round)
         return thin_root_noise(x, w, r, tab)
     x, w = np.asarray(x, dtype=float), np.asarray(w, dtype=float)
-    if form >= K.FORM_PIPE_F:
-        values, weight = PIPE_F_ENTRY_FACTOR * pipe_f_root_noise(x, w, r, tab), PIPE_F_AB_ULPS
-    else:
-        values, weight = pipe_root_noise(x, w, r, tab, form == K.FORM_PIPE_L_NU0), PIPE_L_AB_ULPS
-    return values + weight * 2.220446049250313e-16 * K.family(form).ab_rounding(x, w, r, form, tab)
+    if form < K.FORM_PIPE_F:  # L(0,n): both terms from one evaluation (pipe_det_noise)
+        return pipe_root_noise(x, w, r, tab, form == K.FORM_PIPE_L_NU0)
+    values = PIPE_F_ENTRY_FACTOR * pipe_f_root_noise(x, w, r, tab)
+    return values + PIPE_F_AB_ULPS * 2.220446049250313e-16 * K.family(form).ab_rounding(x, w, r, form, tab)
 
 
 #: Newton steps of a transfer-matrix rescue (_thin_rescue) before it gives up.

@@ -258,3 +258,52 @@ def test_the_first_mpmath_step_alone_is_taken_only_when_the_curvature_certifies_
     # (step, from the returned floats, is good to an ulp of w over 5e-11 of it)
     assert abs(allow[1] - (first[1] - 2000.0 * step)) <= 1e-5 * abs(2000.0 * step)
     assert abs(allow[1] - first[1]) >= 1e-8  # the carry is there to see
+
+
+@pytest.mark.parametrize("nu, eta", [(0.3, 0.5), (-0.7, 0.2), (0.0, 0.8), (0.45, 0.9)])
+def test_the_partials_in_a_and_b_are_the_mpmath_determinants_differences(nu, eta):
+    """combine_pipe_l_ab's analytic D_A and D_B (the resolution bound's A-and-B term)
+    against central differences of the mpmath determinant at 40 digits, in r at fixed x
+    and w (A alone moves) and in w at fixed x and r w^2 (B alone), compared as D_A / D_x
+    and D_B / D_x at the tracer's roots (where the table's and mpmath's choice of scale
+    drops out) on both sides of the switch to the (I0, K0) pair; and D_w = 2 w (r D_A +
+    D_B) against pipe_det's own D_w."""
+    from pochhammer import _kernels as K
+    from pochhammer._pipe_longitudinal import (_HEADER, combine_pipe_l_ab, mp_pipe_determinant, pipe_det,
+                                               pipe_values)
+    from pochhammer._tracer import _form, _table
+
+    r = r_of(nu)
+    nu0 = _form(r, 0, eta) == K.FORM_PIPE_L_NU0
+    w = np.array([0.7, 3.3, 9.1, 17.5, 30.0])
+    roots = solve_roots(r, w, eta=eta)
+    tab = _table(r, eta, 0, 40.0)
+    ctx = mpmath.MPContext()
+    ctx.dps = 40
+    h = ctx.mpf(10) ** -12
+    checked = switched = 0
+    for x, wq in zip(roots.x, roots.w):
+        if x <= 0.0:
+            continue
+        X = x * x
+        mA, tA, vA = pipe_values(r * wq * wq - X, tab)
+        mB, tB, vB = pipe_values(wq * wq - X, tab)
+        D, Dx, Dw, P, D_A, D_B = combine_pipe_l_ab(x, wq, r, tab[0, _HEADER, 0, 0], mA, tA, vA, mB, tB, vB, nu0)
+        assert (D, Dx) == tuple(pipe_det(x, wq, r, tab, nu0)[:2])
+        assert abs(Dw - pipe_det(x, wq, r, tab, nu0)[2]) <= 1e-12 * (abs(wq * r * D_A) + abs(wq * D_B)) * 2
+        xm, wm, rm = ctx.mpf(x), ctx.mpf(wq), ctx.mpf(r)
+        u = wm * wm
+
+        def d(xx, ww, rr):
+            return mp_pipe_determinant(xx, ww, rr, eta, ctx, nu0)[0]
+
+        mDx = mp_pipe_determinant(xm, wm, rm, eta, ctx, nu0)[1]
+        fd_A = (d(xm, wm, rm * (1 + h)) - d(xm, wm, rm * (1 - h))) / (2 * h * rm * u)
+        wp, wn = wm * (1 + h), wm * (1 - h)
+        fd_B = (d(xm, wp, rm * u / (wp * wp)) - d(xm, wn, rm * u / (wn * wn))) / (wp * wp - wn * wn)
+        scale = abs(r * wq * wq * D_A / Dx) + abs(wq * wq * D_B / Dx)  # the bound's A-and-B term
+        assert abs(D_A / Dx - float(fd_A / mDx)) * abs(r * wq * wq) <= 1e-9 * scale, (x, wq)
+        assert abs(D_B / Dx - float(fd_B / mDx)) * wq * wq <= 1e-9 * scale, (x, wq)
+        checked += 1
+        switched += mA == 1 or mB == 1
+    assert checked >= 8 and switched >= 2, (checked, switched)
