@@ -33,7 +33,7 @@ STATUS_RUNAWAY = 3        # a branch never left the frequency window
 
 #: The functions compiled per family (each evaluates det3, or calls one that does).
 GENERIC = ("newton_w", "trace", "_gap_ok", "trace_each", "verify_each", "_branch_w", "_extremum", "branch_nodes",
-           "_solve_on_interval", "solve_queries", "values_at_x", "ab_rounding")
+           "_solve_on_interval", "solve_queries", "values_at_x")
 
 
 def det3(x, w, r, form, tab):
@@ -852,38 +852,3 @@ def values_at_x(xq, nodes_x, nodes_w, nodes_s, node_start, r, form, tab, newton_
             C[q, b] = conv
     return W, S, C
 
-
-#: Relative step of the one-sided differences of :func:`ab_rounding` in A and B.
-AB_STEP = 1e-7
-
-
-def ab_rounding(x, w, r, form, tab):
-    """(|D_A| (|r w^2| + x^2) + |D_B| (w^2 + x^2)) / |x D_x| at each (x, w) (arrays): what
-    rounding A = r w^2 - x^2 and B = w^2 - x^2 by one unit each can move a root x at
-    fixed w by, relative. D_A and D_B (A and B taken as independent) by one-sided
-    differences of det3 over AB_STEP: the determinant depends on r only through A, and
-    on w otherwise only through B, so A alone moves with r and B alone with w at fixed
-    r w^2 (each step shrinks |A| or |B|, staying inside the table). It grows as 1 / x^2
-    towards a cutoff, where x^2 is lost in A and B and a Bessel value near its zero has
-    no relative accuracy left. Infinite where it cannot be formed."""
-    n = x.shape[0]
-    out = np.empty(n)
-    h = AB_STEP
-    for i in range(n):
-        xi, wi = x[i], w[i]
-        X = xi * xi
-        u = wi * wi
-        if X == 0.0 or u == 0.0:  # (x = 0: no root's relative change; w = 0: no step in r)
-            out[i] = math.inf
-            continue
-        D0, Dx, _ = det3(xi, wi, r, form, tab)
-        A = r * u - X
-        ra = r * (1.0 - h) if A >= 0.0 else r * (1.0 + h)
-        DA = (det3(xi, wi, ra, form, tab)[0] - D0) / ((ra - r) * u)
-        B = u - X
-        wb = wi * (1.0 - h) if B >= 0.0 else wi * (1.0 + h)
-        DB = (det3(xi, wb, r * u / (wb * wb), form, tab)[0] - D0) / (wb * wb - u)
-        den = abs(xi * Dx)
-        v = (abs(DA) * (abs(r * u) + X) + abs(DB) * (u + X)) / den if den > 0.0 else math.inf
-        out[i] = v if math.isfinite(v) else math.inf
-    return out

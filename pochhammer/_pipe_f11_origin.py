@@ -157,10 +157,11 @@ def _columns(x, w, r, a, S):
           S[0, 3], S[1, 3], S[2, 3], S[3, 3], S[4, 3], S[5, 3], S[6, 3], S[7, 3])
     c0 = _quotient_column(x, w, r, m, a, S, np.int64(0), 1.0)  # int64: one compiled version
     c1 = _quotient_column(x, w, r, m, a, S, np.int64(4), -1.0)
-    c2 = _div_column(x, w, XB, m, a, vB, 0, 1.0, cx, cwB)
-    c3 = _div_column(x, w, XB, m, a, vB, 4, -1.0, cx, cwB)
-    c4 = _field_column(2, x, w, XB, B, m, a, _radial_entire(m, a, B, vB, 0, 1.0), cx, cwB)
-    c5 = _field_column(2, x, w, XB, B, m, a, _radial_entire(m, a, B, vB, 4, -1.0), cx, cwB)
+    dxb = -2.0 * w  # d(x^2 - B)/dw
+    c2 = _div_column(x, dxb, XB, m, a, vB, 0, 1.0, cx, cwB)
+    c3 = _div_column(x, dxb, XB, m, a, vB, 4, -1.0, cx, cwB)
+    c4 = _field_column(2, x, dxb, XB, B, m, a, _radial_entire(m, a, B, vB, 0, 1.0), cx, cwB)
+    c5 = _field_column(2, x, dxb, XB, B, m, a, _radial_entire(m, a, B, vB, 4, -1.0), cx, cwB)
     return (c0, c1, c2, c3, c4, c5)
 
 

@@ -346,7 +346,7 @@ def _radial_pair(v, j):
 
 
 @register_jitable
-def _p_rows(x, w, XB, m, rho, F, Fp, dF, dFp, cx, cw):
+def _p_rows(x, dxb, XB, m, rho, F, Fp, dF, dFp, cx, cw):
     mm = m * m
     e1 = XB * F - 2.0 * Fp / rho + 2.0 * mm * F / (rho * rho)
     d1 = (XB + 2.0 * mm / (rho * rho)) * dF - 2.0 * dFp / rho
@@ -354,11 +354,11 @@ def _p_rows(x, w, XB, m, rho, F, Fp, dF, dFp, cx, cw):
     d2 = -2.0 * m * (dFp / rho - dF / (rho * rho))
     e3 = 2.0 * x * Fp
     return ((e1, e2, e3), (4.0 * x * F + d1 * cx, d2 * cx, 2.0 * Fp + 2.0 * x * dFp * cx),
-            (-2.0 * w * F + d1 * cw, d2 * cw, 2.0 * x * dFp * cw))
+            (dxb * F + d1 * cw, d2 * cw, 2.0 * x * dFp * cw))
 
 
 @register_jitable
-def _sv_rows(x, w, XB, B, m, rho, G, Gp, dG, dGp, cx, cw):
+def _sv_rows(x, dxb, XB, B, m, rho, G, Gp, dG, dGp, cx, cw):
     mm = m * m
     u = -Gp / rho + mm * G / (rho * rho) - B * G
     du = -dGp / rho + mm * dG / (rho * rho) - G - B * dG  # d/dB, B = c
@@ -366,11 +366,11 @@ def _sv_rows(x, w, XB, B, m, rho, G, Gp, dG, dGp, cx, cw):
     dv = dGp / rho - dG / (rho * rho)
     return ((2.0 * x * u, -2.0 * m * x * v, XB * Gp),
             (2.0 * u + 2.0 * x * du * cx, -2.0 * m * v - 2.0 * m * x * dv * cx, 4.0 * x * Gp + XB * dGp * cx),
-            (2.0 * x * du * cw, -2.0 * m * x * dv * cw, -2.0 * w * Gp + XB * dGp * cw))
+            (2.0 * x * du * cw, -2.0 * m * x * dv * cw, dxb * Gp + XB * dGp * cw))
 
 
 @register_jitable
-def _sh_rows(x, w, B, m, rho, G, Gp, dG, dGp, cx, cw):
+def _sh_rows(x, dxb, B, m, rho, G, Gp, dG, dGp, cx, cw):
     mm = m * m
     d1 = 2.0 * m * (dGp / rho - dG / (rho * rho))
     d2 = 2.0 * dGp / rho - 2.0 * mm * dG / (rho * rho) + G + B * dG
@@ -381,7 +381,7 @@ def _sh_rows(x, w, B, m, rho, G, Gp, dG, dGp, cx, cw):
 
 
 @register_jitable
-def _div_rows(x, w, XB, m, rho, F, sg, dF, dsg, eps, k, cx, cw):
+def _div_rows(x, dxb, XB, m, rho, F, sg, dF, dsg, eps, k, cx, cw):
     """[SV(F) -+ x SH(F)] / B at rho (eps = +1 for Pe, -1 for Qe)."""
     u = k * sg / rho - F
     du = k * dsg / rho - dF
@@ -391,7 +391,7 @@ def _div_rows(x, w, XB, m, rho, F, sg, dF, dsg, eps, k, cx, cw):
     d3 = XB * dsg - eps * m * dF / rho
     return ((2.0 * x * u, eps * x * v, e3),
             (2.0 * u + 2.0 * x * du * cx, eps * v + eps * x * dv * cx, 4.0 * x * sg + d3 * cx),
-            (2.0 * x * du * cw, eps * x * dv * cw, -2.0 * w * sg + d3 * cw))
+            (2.0 * x * du * cw, eps * x * dv * cw, dxb * sg + d3 * cw))
 
 
 @register_jitable
@@ -403,36 +403,44 @@ def _join(ra, rb):
 
 
 @register_jitable
-def _field_column(kind, x, w, XB, B, m, a, R, cx, cw):
+def _field_column(kind, x, dxb, XB, B, m, a, R, cx, cw):
     """Column of field ``kind`` (0 P, 1 SV, 2 SH) for radial data R."""
     Fa, Fpa, Fb, Fpb, dFa, dFpa, dFb, dFpb = R
     if kind == 0:
-        return _join(_p_rows(x, w, XB, m, a, Fa, Fpa, dFa, dFpa, cx, cw),
-                     _p_rows(x, w, XB, m, 1.0, Fb, Fpb, dFb, dFpb, cx, cw))
+        return _join(_p_rows(x, dxb, XB, m, a, Fa, Fpa, dFa, dFpa, cx, cw),
+                     _p_rows(x, dxb, XB, m, 1.0, Fb, Fpb, dFb, dFpb, cx, cw))
     if kind == 1:
-        return _join(_sv_rows(x, w, XB, B, m, a, Fa, Fpa, dFa, dFpa, cx, cw),
-                     _sv_rows(x, w, XB, B, m, 1.0, Fb, Fpb, dFb, dFpb, cx, cw))
-    return _join(_sh_rows(x, w, B, m, a, Fa, Fpa, dFa, dFpa, cx, cw),
-                 _sh_rows(x, w, B, m, 1.0, Fb, Fpb, dFb, dFpb, cx, cw))
+        return _join(_sv_rows(x, dxb, XB, B, m, a, Fa, Fpa, dFa, dFpa, cx, cw),
+                     _sv_rows(x, dxb, XB, B, m, 1.0, Fb, Fpb, dFb, dFpb, cx, cw))
+    return _join(_sh_rows(x, dxb, B, m, a, Fa, Fpa, dFa, dFpa, cx, cw),
+                 _sh_rows(x, dxb, B, m, 1.0, Fb, Fpb, dFb, dFpb, cx, cw))
 
 
 @register_jitable
-def _div_column(x, w, XB, m, a, v, j, eps, cx, cw):
+def _div_column(x, dxb, XB, m, a, v, j, eps, cx, cw):
     k = -(m + 1.0) if eps > 0 else m - 1.0
-    return _join(_div_rows(x, w, XB, m, a, v[j], v[j + 1], v[8 + j], v[9 + j], eps, k, cx, cw),
-                 _div_rows(x, w, XB, m, 1.0, v[j + 2], v[j + 3], v[10 + j], v[11 + j], eps, k, cx, cw))
+    return _join(_div_rows(x, dxb, XB, m, a, v[j], v[j + 1], v[8 + j], v[9 + j], eps, k, cx, cw),
+                 _div_rows(x, dxb, XB, m, 1.0, v[j + 2], v[j + 3], v[10 + j], v[11 + j], eps, k, cx, cw))
 
 
 @register_jitable
 def pipe_f_columns(x, w, r, m, a, modA, vA, modB, vB):
     """The six columns (entries, x-partials, w-partials) and the sign that makes D one
     function across the switches of basis. Plain arithmetic: serves Numba and mpmath."""
+    # (the entries depend on w only through A, B and XB: dA/dw = 2 r w, dB/dw = 2 w)
+    return f_columns_along(x, w, r, m, a, modA, vA, modB, vB, 2.0 * r * w, 2.0 * w, -2.0 * w)
+
+
+@register_jitable
+def f_columns_along(x, w, r, m, a, modA, vA, modB, vB, dA, dB, dxb):
+    """:func:`pipe_f_columns` with, in place of the w-partials, the partials along a
+    direction in which A changes by ``dA``, B by ``dB`` and XB = x^2 - B by ``dxb``."""
     X = x * x
     B = w * w - X
     A = r * w * w - X
     XB = X - B
     sign = 1.0
-    cx, cwA, cwB = -2.0 * x, 2.0 * r * w, 2.0 * w
+    cx = -2.0 * x
     if modA == 0:
         RA1 = _radial_entire(m, a, A, vA, 0, 1.0)
         RA2 = _radial_entire(m, a, A, vA, 4, -1.0)
@@ -440,20 +448,20 @@ def pipe_f_columns(x, w, r, m, a, modA, vA, modB, vB):
         RA1, RA2 = _radial_pair(vA, 0), _radial_pair(vA, 4)
         if modA == 1:
             sign = -1.0  # [Pe, Qe] = [J~, Y~] T with det T < 0 (Wronskians -2m/rho, 2/(pi rho))
-    c0 = _field_column(0, x, w, XB, B, m, a, RA1, cx, cwA)
-    c1 = _field_column(0, x, w, XB, B, m, a, RA2, cx, cwA)
+    c0 = _field_column(0, x, dxb, XB, B, m, a, RA1, cx, dA)
+    c1 = _field_column(0, x, dxb, XB, B, m, a, RA2, cx, dA)
     if modB == 0:
         RB1 = _radial_entire(m, a, B, vB, 0, 1.0)
         RB2 = _radial_entire(m, a, B, vB, 4, -1.0)
-        c2 = _div_column(x, w, XB, m, a, vB, 0, 1.0, cx, cwB)
-        c3 = _div_column(x, w, XB, m, a, vB, 4, -1.0, cx, cwB)
+        c2 = _div_column(x, dxb, XB, m, a, vB, 0, 1.0, cx, dB)
+        c3 = _div_column(x, dxb, XB, m, a, vB, 4, -1.0, cx, dB)
     else:
         # plain SV columns: a positive factor (det T)^2 / B^2 from the divided ones
         RB1, RB2 = _radial_pair(vB, 0), _radial_pair(vB, 4)
-        c2 = _field_column(1, x, w, XB, B, m, a, RB1, cx, cwB)
-        c3 = _field_column(1, x, w, XB, B, m, a, RB2, cx, cwB)
-    c4 = _field_column(2, x, w, XB, B, m, a, RB1, cx, cwB)
-    c5 = _field_column(2, x, w, XB, B, m, a, RB2, cx, cwB)
+        c2 = _field_column(1, x, dxb, XB, B, m, a, RB1, cx, dB)
+        c3 = _field_column(1, x, dxb, XB, B, m, a, RB2, cx, dB)
+    c4 = _field_column(2, x, dxb, XB, B, m, a, RB1, cx, dB)
+    c5 = _field_column(2, x, dxb, XB, B, m, a, RB2, cx, dB)
     return (c0, c1, c2, c3, c4, c5), sign
 
 
@@ -613,7 +621,7 @@ VALUE_ULPS = 5.0
 
 
 @numba.njit(cache=True)
-def _noise(x, w, r, tab, in_w):
+def _w_noise(x, w, r, tab):
     a = tab[0, _HEADER, 0, 0]
     m = tab[0, _HEADER, 0, 1]
     out = np.empty(x.shape[0])
@@ -624,12 +632,8 @@ def _noise(x, w, r, tab, in_w):
         if mA < 0 or mB < 0:
             out[i] = math.inf
             continue
-        if in_w:
-            N = combine_pipe_f(x[i], w[i], r, m, a, mA, vA, mB, vB, True)[2]
-            den = abs(w[i] * combine_pipe_f(x[i], w[i], r, m, a, mA, vA, mB, vB)[2])
-        else:
-            _, Dx, N = combine_pipe_f(x[i], w[i], r, m, a, mA, vA, mB, vB, True)
-            den = abs(x[i] * Dx)
+        N = combine_pipe_f(x[i], w[i], r, m, a, mA, vA, mB, vB, True)[2]
+        den = abs(w[i] * combine_pipe_f(x[i], w[i], r, m, a, mA, vA, mB, vB)[2])
         out[i] = VALUE_ULPS * 2.220446049250313e-16 * N / den if den > 0.0 else math.inf
     return out
 
@@ -637,15 +641,60 @@ def _noise(x, w, r, tab, in_w):
 def pipe_f_root_noise(x, w, r, tab):
     """Relative uncertainty of the roots x at fixed w that the double-precision
     determinant can resolve: VALUE_ULPS * eps * N / |x D_x|, N the first-order bound of
-    :func:`laplace6`. (Thin walls lose digits to the near-cancellation of the rows at the
-    two surfaces; the tracer polishes such roots in mpmath.)"""
-    return _noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r, tab, False)
+    :func:`laplace6` (the entries' term of :func:`pipe_f_noise_terms`). (Thin walls lose
+    digits to the near-cancellation of the rows at the two surfaces; the tracer
+    polishes such roots in mpmath.)"""
+    return pipe_f_noise_terms(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r, tab)[0]
+
+
+@register_jitable
+def combine_pipe_f_ab(x, w, r, m, a, modA, vA, modB, vB):
+    """(D, D_x, N, D_A, D_B) of the pipe's F(m,n) matrix: N as :func:`combine_pipe_f`'s
+    with ``noise``, D_A the partial in A = r w^2 - x^2 at fixed x and B, D_B the partial
+    in B = w^2 - x^2 at fixed x and A (XB = x^2 - B changes by -1), both with D's sign.
+    (A switch of basis scales D by a factor whose own derivative times D vanishes at a
+    root, where these partials are used.)"""
+    cols, sign = f_columns_along(x, w, r, m, a, modA, vA, modB, vB, 1.0, 0.0, 0.0)
+    D, Dx, D_A = laplace6_compiled(cols, 0.0)
+    N = laplace6_compiled(cols, 1.0)[2]
+    cols_b, _ = f_columns_along(x, w, r, m, a, modA, vA, modB, vB, 0.0, 1.0, -1.0)
+    D_B = laplace6_compiled(cols_b, 0.0)[2]
+    return sign * D, sign * Dx, N, sign * D_A, sign * D_B
+
+
+@numba.njit(cache=True)
+def pipe_f_noise_terms(x, w, r, tab):
+    """The two terms of a pipe's F(m,n) root-resolution bound at each (x, w) (arrays),
+    relative in x at fixed w: the entries' (:func:`pipe_f_root_noise`'s, bit for bit)
+    and (|D_A| (|r w^2| + x^2) + |D_B| (w^2 + x^2)) / |x D_x|, the roots' change under one
+    unit of rounding of A and B (analytic partials, from the same table values).
+    Infinite where they cannot be formed."""
+    a = tab[0, _HEADER, 0, 0]
+    m = tab[0, _HEADER, 0, 1]
+    n = x.shape[0]
+    values = np.empty(n)
+    ab = np.empty(n)
+    for i in range(n):
+        X = x[i] * x[i]
+        u = w[i] * w[i]
+        mA, vA = pipe_f_values(r * u - X, tab)
+        mB, vB = pipe_f_values(u - X, tab)
+        if mA < 0 or mB < 0 or X == 0.0:
+            values[i] = ab[i] = math.inf
+            continue
+        _, Dx, N, D_A, D_B = combine_pipe_f_ab(x[i], w[i], r, m, a, mA, vA, mB, vB)
+        den = abs(x[i] * Dx)
+        v = VALUE_ULPS * 2.220446049250313e-16 * N / den if den > 0.0 else math.inf
+        t = (abs(D_A) * (abs(r * u) + X) + abs(D_B) * (u + X)) / den if den > 0.0 else math.inf
+        values[i] = v if math.isfinite(v) else math.inf
+        ab[i] = t if math.isfinite(t) else math.inf
+    return values, ab
 
 
 def pipe_f_w_noise(x, w, r, tab):
     """The same bound as a relative uncertainty of the roots w at fixed x:
     VALUE_ULPS * eps * N / |w D_w| (F(1,1) near the origin)."""
-    return _noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r, tab, True)
+    return _w_noise(np.asarray(x, dtype=float), np.asarray(w, dtype=float), r, tab)
 
 
 def _lu(M):

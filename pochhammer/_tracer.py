@@ -22,7 +22,7 @@ from ._bessel_table import bessel_table
 from ._continuation import _pre_value
 from ._determinant import combine
 from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
-from ._pipe_flexural import (mp_pipe_f_determinant, pipe_f_cutoffs, pipe_f_root_noise, pipe_f_table,
+from ._pipe_flexural import (mp_pipe_f_determinant, pipe_f_cutoffs, pipe_f_noise_terms, pipe_f_table,
                              pipe_f_w_noise)
 from ._pipe_longitudinal import mp_pipe_determinant, pipe_cutoffs, pipe_root_noise, pipe_table
 from ._pipe_thin import THIN_WALL_ETA, thin_det, thin_root_noise, thin_table, thin_w_noise
@@ -750,9 +750,9 @@ def noisy_shift(noise: float, floor: float = MPMATH_MAX_SHIFT) -> float:
     return max(floor, NOISY_SHIFT_FACTOR * noise) if math.isfinite(noise) else floor
 
 
-#: Weight (units of the double epsilon) of _continuation.ab_rounding, the roots' change
-#: under one unit of rounding of A = r w^2 - x^2 and B = w^2 - x^2, in a pipe's F(m,n)
-#: root-resolution bound (root_noise; the entries' own rounding, VALUE_ULPS of
+#: Weight (units of the double epsilon) of the A-and-B term of pipe_f_noise_terms, the
+#: roots' change under one unit of rounding of A = r w^2 - x^2 and B = w^2 - x^2, in a
+#: pipe's F(m,n) root-resolution bound (root_noise; the entries' own rounding, VALUE_ULPS of
 #: _pipe_flexural, is the other term; L(0,n)'s is _pipe_longitudinal.PIPE_L_AB_ULPS).
 #: Near a cutoff (k -> 0) both grow as 1 / k^2, and the errors there exceed what one
 #: unit explains: the Bessel values near their zeros are good to their table's absolute
@@ -778,8 +778,8 @@ def root_noise(x, w, r, form, tab):
     x, w = np.asarray(x, dtype=float), np.asarray(w, dtype=float)
     if form < K.FORM_PIPE_F:  # L(0,n): both terms from one evaluation (pipe_det_noise)
         return pipe_root_noise(x, w, r, tab, form == K.FORM_PIPE_L_NU0)
-    values = PIPE_F_ENTRY_FACTOR * pipe_f_root_noise(x, w, r, tab)
-    return values + PIPE_F_AB_ULPS * 2.220446049250313e-16 * K.family(form).ab_rounding(x, w, r, form, tab)
+    values, ab = pipe_f_noise_terms(x, w, r, tab)
+    return PIPE_F_ENTRY_FACTOR * values + PIPE_F_AB_ULPS * 2.220446049250313e-16 * ab
 
 
 #: Newton steps of a transfer-matrix rescue (_thin_rescue) before it gives up.

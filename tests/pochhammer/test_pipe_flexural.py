@@ -397,3 +397,48 @@ def test_a_root_without_a_finite_resolution_bound_is_polished_with_a_bounded_mov
     assert noisy_shift(math.inf) == noisy_shift(math.nan) == MPMATH_MAX_SHIFT
     assert noisy_shift(math.inf, 1e-12) == 1e-12
     assert noisy_shift(1e-5) == NOISY_SHIFT_FACTOR * 1e-5
+
+
+@pytest.mark.parametrize("m, nu, eta", [(1, 0.3, 0.5), (2, -0.7, 0.2), (5, 0.45, 0.6)])
+def test_the_partials_in_a_and_b_are_the_mpmath_determinants_differences(m, nu, eta):
+    """combine_pipe_f_ab's analytic D_A and D_B (the resolution bound's A-and-B term)
+    against central differences of the mpmath 6x6 at 40 digits, in r at fixed x and w (A
+    alone moves) and in w at fixed x and r w^2 (B alone), as D_A / D_x and D_B / D_x at
+    the tracer's roots (where the table's and mpmath's scales drop out), on the entire
+    pair and on the Bessel pairs; and its D, D_x and entries' bound are combine_pipe_f's."""
+    from pochhammer._pipe_flexural import (_HEADER, combine_pipe_f, combine_pipe_f_ab, mp_pipe_f_determinant,
+                                           pipe_f_values)
+
+    r = r_of(nu)
+    w = np.array([0.9, 3.3, 9.1, 17.5])
+    roots = solve_roots(r, w, eta=eta, order=m)
+    tab = pipe_f_table(eta, m, 30.0)
+    a = tab[0, _HEADER, 0, 0]
+    ctx = mpmath.MPContext()
+    ctx.dps = 40
+    h = ctx.mpf(10) ** -12
+    checked, modes = 0, set()
+    for x, wq in zip(roots.x, roots.w):
+        if x <= 0.0:
+            continue
+        X = x * x
+        mA, vA = pipe_f_values(r * wq * wq - X, tab)
+        mB, vB = pipe_f_values(wq * wq - X, tab)
+        D, Dx, N, D_A, D_B = combine_pipe_f_ab(x, wq, r, float(m), a, mA, vA, mB, vB)
+        assert (D, Dx, N) == tuple(combine_pipe_f(x, wq, r, float(m), a, mA, vA, mB, vB, True))
+        xm, wm, rm = ctx.mpf(x), ctx.mpf(wq), ctx.mpf(r)
+        u = wm * wm
+
+        def d(ww, rr):
+            return mp_pipe_f_determinant(xm, ww, rr, eta, m, ctx)[0]
+
+        mDx = mp_pipe_f_determinant(xm, wm, rm, eta, m, ctx)[1]
+        fd_A = (d(wm, rm * (1 + h)) - d(wm, rm * (1 - h))) / (2 * h * rm * u)
+        wp, wn = wm * (1 + h), wm * (1 - h)
+        fd_B = (d(wp, rm * u / (wp * wp)) - d(wn, rm * u / (wn * wn))) / (wp * wp - wn * wn)
+        scale = abs(r * wq * wq * D_A / Dx) + abs(wq * wq * D_B / Dx)
+        assert abs(D_A / Dx - float(fd_A / mDx)) * abs(r * wq * wq) <= 1e-9 * scale, (x, wq)
+        assert abs(D_B / Dx - float(fd_B / mDx)) * wq * wq <= 1e-9 * scale, (x, wq)
+        checked += 1
+        modes.add((mA, mB))
+    assert checked >= 8 and len(modes) >= 3, (checked, modes)
