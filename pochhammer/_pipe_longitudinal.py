@@ -325,10 +325,35 @@ def _l_columns(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0, dA, dB, dxb):
 
 
 @register_jitable
-def _d_along(c0, c1, c2, c3, row):
-    """The partial of the 4x4's determinant whose column partials are in ``row``."""
-    return (_det4(c0[row], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[row], c2[0], c3[0])
-            + _det4(c0[0], c1[0], c2[row], c3[0]) + _det4(c0[0], c1[0], c2[0], c3[row]))
+def _minors(c0, c1, c2, c3, p):
+    """The 2x2 minors of rows p, p + 1 of the column pairs 01, 02, 03, 12, 13, 23."""
+    return (_minor(c0, c1, p), _minor(c0, c2, p), _minor(c0, c3, p), _minor(c1, c2, p), _minor(c1, c3, p),
+            _minor(c2, c3, p))
+
+
+@register_jitable
+def _d_minors(c0, c1, c2, c3, p, t):
+    """The partials of :func:`_minors` whose column partials are in row ``t``."""
+    a0, a1, a2, a3 = c0[0], c1[0], c2[0], c3[0]
+    d0, d1, d2, d3 = c0[t], c1[t], c2[t], c3[t]
+    return (_minor(d0, a1, p) + _minor(a0, d1, p), _minor(d0, a2, p) + _minor(a0, d2, p),
+            _minor(d0, a3, p) + _minor(a0, d3, p), _minor(d1, a2, p) + _minor(a1, d2, p),
+            _minor(d1, a3, p) + _minor(a1, d3, p), _minor(d2, a3, p) + _minor(a2, d3, p))
+
+
+@register_jitable
+def _expand(m, n):
+    """The Laplace expansion of :func:`_det4` from the minors m of rows 0, 1 and n of rows
+    2, 3 (both as :func:`_minors`)."""
+    return m[0] * n[5] - m[1] * n[4] + m[2] * n[3] + m[3] * n[2] - m[4] * n[1] + m[5] * n[0]
+
+
+@register_jitable
+def _d_along(c0, c1, c2, c3, t, m, n):
+    """The partial of the 4x4's determinant whose column partials are in row ``t``, from
+    the value rows' minors m, n: the minors' own partials, shared by the six products
+    (40 % of the arithmetic of four determinants with one column replaced)."""
+    return _expand(_d_minors(c0, c1, c2, c3, 0, t), n) + _expand(m, _d_minors(c0, c1, c2, c3, 2, t))
 
 
 @register_jitable
@@ -347,9 +372,10 @@ def combine_pipe_l(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0=False):
     # (the entries depend on w only through A, B and XB: dA/dw = 2 r w, dB/dw = 2 w)
     c0, c1, c2, c3, fac = _l_columns(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0,
                                      2.0 * r * w, 2.0 * w, -2.0 * w)
-    D = _det4(c0[0], c1[0], c2[0], c3[0])
-    Dx = _d_along(c0, c1, c2, c3, 1)
-    Dw = _d_along(c0, c1, c2, c3, 2)
+    m, n = _minors(c0[0], c1[0], c2[0], c3[0], 0), _minors(c0[0], c1[0], c2[0], c3[0], 2)
+    D = _expand(m, n)
+    Dx = _d_along(c0, c1, c2, c3, 1, m, n)
+    Dw = _d_along(c0, c1, c2, c3, 2, m, n)
     # the basis change only scales D (its sign kept); its derivative drops out of D / D_w
     return fac * D, fac * Dx, fac * Dw
 
@@ -364,12 +390,12 @@ def combine_pipe_l_ab(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0):
     change's scale only D's own factor is kept: its derivative times D vanishes at a
     root, where these partials are used.)"""
     c0, c1, c2, c3, fac = _l_columns(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0, 1.0, 0.0, 0.0)
-    D = _det4(c0[0], c1[0], c2[0], c3[0])
-    Dx = _d_along(c0, c1, c2, c3, 1)
-    # only the P columns change with A alone
-    D_A = _det4(c0[2], c1[0], c2[0], c3[0]) + _det4(c0[0], c1[2], c2[0], c3[0])
+    m, n = _minors(c0[0], c1[0], c2[0], c3[0], 0), _minors(c0[0], c1[0], c2[0], c3[0], 2)
+    D = _expand(m, n)
+    Dx = _d_along(c0, c1, c2, c3, 1, m, n)
+    D_A = _d_along(c0, c1, c2, c3, 2, m, n)
     b0, b1, b2, b3, _ = _l_columns(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0, 0.0, 1.0, -1.0)
-    D_B = _d_along(b0, b1, b2, b3, 2)
+    D_B = _d_along(b0, b1, b2, b3, 2, m, n)  # (the same value rows)
     P = _perm4(c0[0], c1[0], c2[0], c3[0])
     return fac * D, fac * Dx, 2.0 * w * fac * (r * D_A + D_B), fac * P, fac * D_A, fac * D_B
 
