@@ -69,8 +69,8 @@ from ._bessel_table import PIECE_WIDTH, _clenshaw, table_frame
 from ._mp_bessel import ik_n1_n, jy_n1_n
 from ._pipe_longitudinal import _det4, _perm4
 
-__all__ = ["pipe_f_table", "pipe_f_det", "combine_pipe_f", "mp_pipe_f_determinant",
-           "pipe_f_cutoffs", "pipe_f_root_noise", "pipe_f_w_noise"]
+__all__ = ["pipe_f_table", "pipe_f_det", "combine_pipe_f", "combine_pipe_f_ab", "f_columns_along",
+           "mp_pipe_f_determinant", "pipe_f_cutoffs", "pipe_f_root_noise", "pipe_f_noise_terms", "pipe_f_w_noise"]
 
 #: Slots of the table: 8 functions and their c-derivatives, then the header (eta, m).
 _HEADER = 16
