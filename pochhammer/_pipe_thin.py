@@ -39,7 +39,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["THIN_WALL_ETA", "THIN_STEP", "thin_table", "thin_det", "thin_noise", "thin_root_noise",
+__all__ = ["THIN_WALL_ETA", "THIN_STEP", "thin_table", "thin_det", "thin_root_noise",
            "thin_w_noise", "thin_propagator", "propagate_span", "thin_fields"]
 
 #: A pipe's F(m,n) is traced with this form from this radius ratio up (at eta = 0.95
@@ -222,13 +222,12 @@ def thin_det(x, w, q, tab):
 
 
 @numba.njit(cache=True)
-def thin_noise(x, w, q, tab):
-    """(noise of D, D, D_x, D_w) at one point, (D, D_x, D_w) those of :func:`thin_det`:
-    SPREAD_SAFETY times the largest change of D when the wall is crossed in 1 to
-    SPREAD_VARIANTS more steps (each a different sequence of roundings and truncations);
-    at least the rounding bound of the final 3x3 (DET_ULPS). Not |D| itself: the residual
-    of a root is the Newton iteration's to judge, and a root converged to 3e-13 would
-    otherwise count as unresolved and go to mpmath."""
+def _noise(x, w, q, tab):
+    """(noise of D, D_x, D_w): SPREAD_SAFETY times the largest change of D when the wall
+    is crossed in 1 to SPREAD_VARIANTS more steps (each a different sequence of
+    roundings and truncations); at least the rounding bound of the final 3x3 (DET_ULPS).
+    Not |D| itself: the residual of a root is the Newton iteration's to judge, and a root
+    converged to 3e-13 would otherwise count as unresolved and go to mpmath."""
     eta = tab[0, 0, 0, 0]
     m = tab[0, 0, 0, 1]
     D, Dx, Dw = thin_det(x, w, q, tab)
@@ -244,14 +243,14 @@ def thin_noise(x, w, q, tab):
     for i in range(3):
         for j in range(3):
             perm += abs(P[i, j] * C[i, j])
-    return max(SPREAD_SAFETY * spread, DET_ULPS * 2.0 ** -52 * perm), D, Dx, Dw
+    return max(SPREAD_SAFETY * spread, DET_ULPS * 2.0 ** -52 * perm), Dx, Dw
 
 
 @numba.njit(cache=True)
 def _relative_noise(x, w, q, tab, in_w):
     out = np.empty(x.shape[0])
     for i in range(x.shape[0]):
-        nz, _, Dx, Dw = thin_noise(x[i], w[i], q, tab)
+        nz, Dx, Dw = _noise(x[i], w[i], q, tab)
         den = abs(w[i] * Dw) if in_w else abs(x[i] * Dx)
         out[i] = nz / den if den > 0.0 else math.inf
     return out

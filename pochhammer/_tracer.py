@@ -25,7 +25,7 @@ from ._flexural import combine_flexural, cutoffs_flexural, mp_g_set
 from ._pipe_flexural import (mp_pipe_f_determinant, pipe_f_cutoffs, pipe_f_noise_terms, pipe_f_table,
                              pipe_f_w_noise)
 from ._pipe_longitudinal import mp_pipe_determinant, pipe_cutoffs, pipe_root_noise, pipe_table
-from ._pipe_thin import THIN_WALL_ETA, thin_det, thin_noise, thin_root_noise, thin_table, thin_w_noise
+from ._pipe_thin import THIN_WALL_ETA, thin_det, thin_root_noise, thin_table, thin_w_noise
 from ._results import spell_label
 from .progress import Progress
 from ._rod import poisson_ratio_of
@@ -799,14 +799,12 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
     The resolution is judged where the root starts (it moves by at most the shift
     allowed, over which the bound does not change), before any Newton step is spent."""
     tab = thin_table(eta, order)
-    nz, D, Dx, Dw = thin_noise(float(x), float(w), float(r), tab)  # (the first step's D too)
-    den = abs(w * Dw) if in_w else abs(x * Dx)
-    if not (den > 0.0 and nz / den <= rtol):  # the resolution of thin_w_noise, thin_root_noise
+    resolution = (thin_w_noise if in_w else thin_root_noise)(np.array([x]), np.array([w]), r, tab)[0]
+    if not resolution <= rtol:
         return None
     v0 = w if in_w else x
-    for it in range(THIN_RESCUE_ITER):
-        if it:
-            D, Dx, Dw = thin_det(x, w, r, tab)
+    for _ in range(THIN_RESCUE_ITER):
+        D, Dx, Dw = thin_det(x, w, r, tab)
         if Dx == 0.0 or Dw == 0.0 or not math.isfinite(D):
             return None
         if in_w:
