@@ -382,13 +382,12 @@ def combine_pipe_l(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0=False):
 
 @register_jitable
 def combine_pipe_l_ab(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0):
-    """(D, D_x, D_w, P, D_A, D_B) of :func:`combine_pipe_l`, P the permanent of |M| (what
-    relative rounding of the entries can change D by),
-    D_A the partial in A = r w^2 - x^2 at fixed x and B, D_B the partial in B = w^2 - x^2
-    at fixed x and A (so XB = x^2 - B changes by -1), each times the same factor; D_w =
-    2 w (r D_A + D_B). D and D_x are combine_pipe_l's, bit for bit. (Of the basis
-    change's scale only D's own factor is kept: its derivative times D vanishes at a
-    root, where these partials are used.)"""
+    """(D, D_x, D_w, P, D_A, D_B) of :func:`combine_pipe_l`: P the permanent of |M| (what
+    relative rounding of the entries can change D by), D_A the partial in A = r w^2 - x^2
+    at fixed x and B, D_B the partial in B = w^2 - x^2 at fixed x and A (so XB = x^2 - B
+    changes by -1), each times the same factor; D_w = 2 w (r D_A + D_B). D and D_x are
+    combine_pipe_l's, bit for bit. (Of the basis change's scale only D's own factor is
+    kept: its derivative times D vanishes at a root, where these partials are used.)"""
     c0, c1, c2, c3, fac = _l_columns(x, w, r, a, modA, tA, vA, modB, tB, vB, nu0, 1.0, 0.0, 0.0)
     m, n = _minors(c0[0], c1[0], c2[0], c3[0], 0), _minors(c0[0], c1[0], c2[0], c3[0], 2)
     D = _expand(m, n)
