@@ -117,3 +117,21 @@ def rayleigh_love(nu, ka):
 
 def math_isclose(a, b, rel):
     return math.isclose(a, b, rel_tol=rel)
+
+
+def ab_partials_over_dx(det, x, w, r, dps=40, h=1e-12):
+    """(D_A / D_x, D_B / D_x) of a pipe determinant by central differences in mpmath:
+    ``det(x, w, r, ctx)`` returns (D, D_x, ...) at ``dps`` digits. A = r w^2 - x^2 alone
+    moves with r at fixed x and w; B = w^2 - x^2 alone with w at fixed x and r w^2 (the
+    determinant's entries depend on r and w only through A, B and x^2 - B). Relative
+    step ``h``."""
+    ctx = mpmath.MPContext()
+    ctx.dps = dps
+    xm, wm, rm, hm = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r), ctx.mpf(h)
+    u = wm * wm
+    Dx = det(xm, wm, rm, ctx)[1]
+    fd_A = (det(xm, wm, rm * (1 + hm), ctx)[0] - det(xm, wm, rm * (1 - hm), ctx)[0]) / (2 * hm * rm * u)
+    wp, wn = wm * (1 + hm), wm * (1 - hm)
+    fd_B = ((det(xm, wp, rm * u / (wp * wp), ctx)[0] - det(xm, wn, rm * u / (wn * wn), ctx)[0])
+            / (wp * wp - wn * wn))
+    return float(fd_A / Dx), float(fd_B / Dx)

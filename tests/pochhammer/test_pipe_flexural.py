@@ -10,7 +10,7 @@ import mpmath
 import numpy as np
 import pytest
 from fixed_k_counts import tracer_and_collocation
-from oracles import r_of
+from oracles import ab_partials_over_dx, r_of
 from pipe_flex_oracle import (gazis_det, mp_gazis_det, mp_k0_factors, mp_root_near, mp_root_near_w,
                               scan_roots)
 
@@ -414,9 +414,6 @@ def test_the_partials_in_a_and_b_are_the_mpmath_determinants_differences(m, nu, 
     roots = solve_roots(r, w, eta=eta, order=m)
     tab = pipe_f_table(eta, m, 30.0)
     a = tab[0, _HEADER, 0, 0]
-    ctx = mpmath.MPContext()
-    ctx.dps = 40
-    h = ctx.mpf(10) ** -12
     checked, modes = 0, set()
     for x, wq in zip(roots.x, roots.w):
         if x <= 0.0:
@@ -426,19 +423,10 @@ def test_the_partials_in_a_and_b_are_the_mpmath_determinants_differences(m, nu, 
         mB, vB = pipe_f_values(wq * wq - X, tab)
         D, Dx, N, D_A, D_B = combine_pipe_f_ab(x, wq, r, float(m), a, mA, vA, mB, vB)
         assert (D, Dx, N) == tuple(combine_pipe_f(x, wq, r, float(m), a, mA, vA, mB, vB, True))
-        xm, wm, rm = ctx.mpf(x), ctx.mpf(wq), ctx.mpf(r)
-        u = wm * wm
-
-        def d(ww, rr):
-            return mp_pipe_f_determinant(xm, ww, rr, eta, m, ctx)[0]
-
-        mDx = mp_pipe_f_determinant(xm, wm, rm, eta, m, ctx)[1]
-        fd_A = (d(wm, rm * (1 + h)) - d(wm, rm * (1 - h))) / (2 * h * rm * u)
-        wp, wn = wm * (1 + h), wm * (1 - h)
-        fd_B = (d(wp, rm * u / (wp * wp)) - d(wn, rm * u / (wn * wn))) / (wp * wp - wn * wn)
+        fa, fb = ab_partials_over_dx(lambda xx, ww, rr, ctx: mp_pipe_f_determinant(xx, ww, rr, eta, m, ctx), x, wq, r)
         scale = abs(r * wq * wq * D_A / Dx) + abs(wq * wq * D_B / Dx)
-        assert abs(D_A / Dx - float(fd_A / mDx)) * abs(r * wq * wq) <= 1e-9 * scale, (x, wq)
-        assert abs(D_B / Dx - float(fd_B / mDx)) * wq * wq <= 1e-9 * scale, (x, wq)
+        assert abs(D_A / Dx - fa) * abs(r * wq * wq) <= 1e-9 * scale, (x, wq)
+        assert abs(D_B / Dx - fb) * wq * wq <= 1e-9 * scale, (x, wq)
         checked += 1
         modes.add((mA, mB))
     assert checked >= 8 and len(modes) >= 3, (checked, modes)

@@ -8,7 +8,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
-from oracles import r_of
+from oracles import ab_partials_over_dx, r_of
 from pipe_oracle import mp_gazis_det, mp_k0_radial_factor, mp_root_near, scan_roots
 
 import pochhammer as ph
@@ -278,9 +278,6 @@ def test_the_partials_in_a_and_b_are_the_mpmath_determinants_differences(nu, eta
     w = np.array([0.7, 3.3, 9.1, 17.5, 30.0])
     roots = solve_roots(r, w, eta=eta)
     tab = _table(r, eta, 0, 40.0)
-    ctx = mpmath.MPContext()
-    ctx.dps = 40
-    h = ctx.mpf(10) ** -12
     checked = switched = 0
     for x, wq in zip(roots.x, roots.w):
         if x <= 0.0:
@@ -291,19 +288,10 @@ def test_the_partials_in_a_and_b_are_the_mpmath_determinants_differences(nu, eta
         D, Dx, Dw, P, D_A, D_B = combine_pipe_l_ab(x, wq, r, tab[0, _HEADER, 0, 0], mA, tA, vA, mB, tB, vB, nu0)
         assert (D, Dx) == tuple(pipe_det(x, wq, r, tab, nu0)[:2])
         assert abs(Dw - pipe_det(x, wq, r, tab, nu0)[2]) <= 1e-12 * (abs(wq * r * D_A) + abs(wq * D_B)) * 2
-        xm, wm, rm = ctx.mpf(x), ctx.mpf(wq), ctx.mpf(r)
-        u = wm * wm
-
-        def d(xx, ww, rr):
-            return mp_pipe_determinant(xx, ww, rr, eta, ctx, nu0)[0]
-
-        mDx = mp_pipe_determinant(xm, wm, rm, eta, ctx, nu0)[1]
-        fd_A = (d(xm, wm, rm * (1 + h)) - d(xm, wm, rm * (1 - h))) / (2 * h * rm * u)
-        wp, wn = wm * (1 + h), wm * (1 - h)
-        fd_B = (d(xm, wp, rm * u / (wp * wp)) - d(xm, wn, rm * u / (wn * wn))) / (wp * wp - wn * wn)
+        fa, fb = ab_partials_over_dx(lambda xx, ww, rr, ctx: mp_pipe_determinant(xx, ww, rr, eta, ctx, nu0), x, wq, r)
         scale = abs(r * wq * wq * D_A / Dx) + abs(wq * wq * D_B / Dx)  # the bound's A-and-B term
-        assert abs(D_A / Dx - float(fd_A / mDx)) * abs(r * wq * wq) <= 1e-9 * scale, (x, wq)
-        assert abs(D_B / Dx - float(fd_B / mDx)) * wq * wq <= 1e-9 * scale, (x, wq)
+        assert abs(D_A / Dx - fa) * abs(r * wq * wq) <= 1e-9 * scale, (x, wq)
+        assert abs(D_B / Dx - fb) * wq * wq <= 1e-9 * scale, (x, wq)
         checked += 1
         switched += mA == 1 or mB == 1
     assert checked >= 8 and switched >= 2, (checked, switched)
