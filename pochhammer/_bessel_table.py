@@ -19,7 +19,7 @@ import numpy as np
 from ._determinant import bessel_set_numpy
 from ._flexural import g_set_numpy
 
-__all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval", "cheb_nodes", "cheb_put",
+__all__ = ["PIECE_WIDTH", "CHEB_DEGREE", "bessel_table", "table_eval", "clenshaw8", "cheb_nodes", "cheb_put",
            "table_frame"]
 
 #: Width of one Chebyshev piece in the Bessel argument s (dimensionless).
@@ -104,6 +104,31 @@ def _clenshaw(c, t):
     for j in range(c.shape[0] - 1, 0, -1):
         b1, b2 = t2 * b1 - b2 + c[j], b1
     return t * b1 - b2 + c[0]
+
+
+# The same recurrence for the eight series f .. f + 7 of one table piece at once: the
+# eight are independent, so interleaving them lets the CPU overlap their multiply-adds
+# (one Clenshaw sum is a chain of dependent ones), at half the time of eight calls of
+# _clenshaw; each series' arithmetic is _clenshaw's, so the values are bit for bit its.
+@numba.njit(cache=True, fastmath={"contract"})
+def clenshaw8(tab, kind, f, i, t):
+    """The Chebyshev sums of tab[kind, f + q, i] (q = 0..7) at t, as eight _clenshaw calls."""
+    c0, c1, c2, c3 = tab[kind, f, i], tab[kind, f + 1, i], tab[kind, f + 2, i], tab[kind, f + 3, i]
+    c4, c5, c6, c7 = tab[kind, f + 4, i], tab[kind, f + 5, i], tab[kind, f + 6, i], tab[kind, f + 7, i]
+    t2 = 2.0 * t
+    a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 0.0
+    b0 = b1 = b2 = b3 = b4 = b5 = b6 = b7 = 0.0
+    for j in range(c0.shape[0] - 1, 0, -1):
+        a0, b0 = t2 * a0 - b0 + c0[j], a0
+        a1, b1 = t2 * a1 - b1 + c1[j], a1
+        a2, b2 = t2 * a2 - b2 + c2[j], a2
+        a3, b3 = t2 * a3 - b3 + c3[j], a3
+        a4, b4 = t2 * a4 - b4 + c4[j], a4
+        a5, b5 = t2 * a5 - b5 + c5[j], a5
+        a6, b6 = t2 * a6 - b6 + c6[j], a6
+        a7, b7 = t2 * a7 - b7 + c7[j], a7
+    return (t * a0 - b0 + c0[0], t * a1 - b1 + c1[0], t * a2 - b2 + c2[0], t * a3 - b3 + c3[0],
+            t * a4 - b4 + c4[0], t * a5 - b5 + c5[0], t * a6 - b6 + c6[0], t * a7 - b7 + c7[0])
 
 
 @numba.njit(cache=True)

@@ -65,7 +65,7 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
-from ._bessel_table import PIECE_WIDTH, _clenshaw, table_frame
+from ._bessel_table import PIECE_WIDTH, clenshaw8, table_frame
 from ._mp_bessel import ik_n1_n, jy_n1_n
 from ._pipe_longitudinal import _det4, _perm4
 
@@ -297,12 +297,7 @@ def pipe_f_table(eta: float, m: int, s_max: float) -> np.ndarray:
 
 @register_jitable
 def _slots16(tab, kind, i, t):
-    return (_clenshaw(tab[kind, 0, i], t), _clenshaw(tab[kind, 1, i], t), _clenshaw(tab[kind, 2, i], t),
-            _clenshaw(tab[kind, 3, i], t), _clenshaw(tab[kind, 4, i], t), _clenshaw(tab[kind, 5, i], t),
-            _clenshaw(tab[kind, 6, i], t), _clenshaw(tab[kind, 7, i], t), _clenshaw(tab[kind, 8, i], t),
-            _clenshaw(tab[kind, 9, i], t), _clenshaw(tab[kind, 10, i], t), _clenshaw(tab[kind, 11, i], t),
-            _clenshaw(tab[kind, 12, i], t), _clenshaw(tab[kind, 13, i], t), _clenshaw(tab[kind, 14, i], t),
-            _clenshaw(tab[kind, 15, i], t))
+    return clenshaw8(tab, kind, 0, i, t) + clenshaw8(tab, kind, 8, i, t)
 
 
 @numba.njit(cache=True)

@@ -49,7 +49,7 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
-from ._bessel_table import PIECE_WIDTH, _clenshaw, table_frame
+from ._bessel_table import PIECE_WIDTH, clenshaw8, table_frame
 from ._mp_bessel import ik_n1_n, jy_n1_n
 
 __all__ = ["SWITCH_TH", "pipe_table", "pipe_det", "pipe_det_noise", "mp_pipe_determinant", "pipe_cutoffs",
@@ -198,9 +198,7 @@ def pipe_table(eta: float, s_max: float) -> np.ndarray:
 @register_jitable
 def _slots(tab, kind, i, t):
     """The eight functions of table piece i at its local variable t."""
-    return (_clenshaw(tab[kind, 0, i], t), _clenshaw(tab[kind, 1, i], t), _clenshaw(tab[kind, 2, i], t),
-            _clenshaw(tab[kind, 3, i], t), _clenshaw(tab[kind, 4, i], t), _clenshaw(tab[kind, 5, i], t),
-            _clenshaw(tab[kind, 6, i], t), _clenshaw(tab[kind, 7, i], t))
+    return clenshaw8(tab, kind, 0, i, t)
 
 
 @numba.njit(cache=True)
