@@ -53,7 +53,8 @@ from ._bessel_table import PIECE_WIDTH, clenshaw8, table_frame
 from ._mp_bessel import ik_n1_n, jy_n1_n
 
 __all__ = ["SWITCH_TH", "pipe_table", "pipe_det", "pipe_det_noise", "mp_pipe_determinant", "pipe_cutoffs",
-           "combine_pipe_l", "combine_pipe_l_ab"]
+           "combine_pipe_l", "combine_pipe_l_ab",
+           "mp_pipe_values", "noise_of_values"]
 
 #: The (I0, K0) pair replaces the fundamental pair where t (1 - eta) reaches this (at the
 #: first table piece boundary beyond it): there the fundamental determinant's rounding is
@@ -412,10 +413,12 @@ def _det4(c0, c1, c2, c3):
             - _minor(c1, c3, 0) * _minor(c0, c2, 2) + _minor(c2, c3, 0) * _minor(c0, c1, 2))
 
 
-def mp_pipe_determinant(x, w, r, eta, ctx, nu0=False):
-    """(D, D_x, D_w) of the same equation in the mpmath context ``ctx``, the pair of each
-    field chosen by the same rule as the table's (so it is the same function up to a
-    positive factor)."""
+def mp_pipe_values(x, w, r, eta, ctx, scaled=False):
+    """(modA, tA, vA, modB, tB, vB) of :func:`combine_pipe_l` in the mpmath context
+    ``ctx`` at the exact A = r w^2 - x^2 and B = w^2 - x^2 of the mpf (or float) x, w, r,
+    the pair of each field chosen by the same rule as the table's; the (I0, K0) pair
+    unscaled, or with ``scaled`` as the table holds it (I-set times e^{-t}, K-set times
+    e^{t a}, which keeps its entries bounded in double precision)."""
     a = ctx.mpf(eta)
     x, w, r = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
     X = x * x
@@ -426,10 +429,17 @@ def mp_pipe_determinant(x, w, r, eta, ctx, nu0=False):
             t = ctx.sqrt(-c)
             (i0a, k0a), (i1a, k1a) = ik_n1_n(ctx, 1, t * a)
             (i0, k0), (i1, k1) = ik_n1_n(ctx, 1, t)
-            out += [1, t, (i0a, i1a, i0, i1, k0a, k1a, k0, k1)]
+            ei, ek = (ctx.exp(-t), ctx.exp(t * a)) if scaled else (1, 1)
+            out += [1, t, (i0a * ei, i1a * ei, i0 * ei, i1 * ei, k0a * ek, k1a * ek, k0 * ek, k1 * ek)]
         else:
             out += [0, ctx.mpf(0), _fundamental_mp(ctx, c, a)]
-    return combine_pipe_l(x, w, r, a, *out, nu0)
+    return tuple(out)
+
+
+def mp_pipe_determinant(x, w, r, eta, ctx, nu0=False):
+    """(D, D_x, D_w) of the same equation in the mpmath context ``ctx`` (the values of
+    :func:`mp_pipe_values`, so it is the same function up to a positive factor)."""
+    return combine_pipe_l(ctx.mpf(x), ctx.mpf(w), ctx.mpf(r), ctx.mpf(eta), *mp_pipe_values(x, w, r, eta, ctx), nu0)
 
 
 def _radial_factor(w, r, eta):
@@ -533,9 +543,20 @@ def pipe_det_noise(x, w, r, tab, nu0):
     mB, tB, vB = pipe_values(u - X, tab)
     if mA < 0 or mB < 0:
         return math.nan, math.nan, math.nan, math.inf
+    return noise_of_values(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0, PIPE_L_AB_ULPS)
+
+
+@numba.njit(cache=True)
+def noise_of_values(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0, ab_ulps):
+    """(D, D_x, D_w, bound) of :func:`combine_pipe_l_ab` from the values of both pairs
+    (the table's, or mpmath's rounded to double): the bound eps (VALUE_ULPS perm|M| +
+    ``ab_ulps`` (|D_A| (|r w^2| + x^2) + |D_B| (w^2 + x^2))) / |x D_x| of
+    :func:`pipe_det_noise`; infinite where it cannot be formed."""
     D, Dx, Dw, P, D_A, D_B = combine_pipe_l_ab(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0)
+    X = x * x
+    u = w * w
     den = abs(x * Dx)
-    n = VALUE_ULPS * abs(P) + PIPE_L_AB_ULPS * (abs(D_A) * (abs(r * u) + X) + abs(D_B) * (u + X))
+    n = VALUE_ULPS * abs(P) + ab_ulps * (abs(D_A) * (abs(r * u) + X) + abs(D_B) * (u + X))
     v = 2.220446049250313e-16 * n / den if den > 0.0 else math.inf
     return D, Dx, Dw, v if math.isfinite(v) else math.inf
 

@@ -825,6 +825,78 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
     return (v, -Dx / Dw, res) if res <= max(BACKWARD_TOL, rtol) else None
 
 
+#: Weight (units of the double epsilon) of the A-and-B term in the resolution bound of a
+#: pipe's L(0,n) root whose Bessel values are mpmath's at the exact A and B, rounded to
+#: double (_exact_values_root): those values carry no table error, only their own
+#: rounding and that of A, B and x^2 - B in the double combine. Calibrated against the
+#: independent Gazis oracle (pipe_oracle of the tests; 20 pipes, nu -0.95 to 0.49, eta
+#: 0.1 to 0.85; 610 roots: those just above the first three cutoffs, f / f_c - 1 = 1e-8
+#: to 1e-2, and those of a sweep to w = 40 whose table bound exceeds 2e-13): one unit
+#: would be needed 1.18 times over for the bound to be 3x every error after the step;
+#: with 2 the smallest ratio is 4.1 (median 31).
+EXACT_VALUES_AB_ULPS = 2.0
+#: Evaluations an exact-values rescue (_exact_values_root) may spend before it gives up.
+EXACT_VALUES_ITER = 3
+#: ... and it is not tried where the same bound formed from the table's values (free: no
+#: mpmath) exceeds this times rtol: next to a cutoff, where the double entries cancel,
+#: it would be refused after its mpmath values were paid for (the bound's terms change
+#: with the values only by the table's error, far less than this factor).
+EXACT_VALUES_SCREEN = 2.0
+
+
+def exact_values_det(x: float, w: float, r: float, eta: float, form: int,
+                     ab_ulps: float = EXACT_VALUES_AB_ULPS) -> tuple:
+    """(D, D_x, D_w, bound) of a pipe's L(0,n) determinant at (x, w) from mpmath's Bessel
+    values and their c-derivatives at the exact A and B (mp_pipe_values at RESCUE_DPS
+    digits), rounded to double and combined in double precision; the bound as the
+    table's (noise_of_values) with ``ab_ulps`` for its A-and-B term."""
+    from ._pipe_longitudinal import mp_pipe_values, noise_of_values
+
+    mA, tA, vA, mB, tB, vB = mp_pipe_values(x, w, r, eta, _mp_context(RESCUE_DPS), scaled=True)
+    return noise_of_values(x, w, r, float(eta), mA, float(tA), tuple(float(v) for v in vA), mB, float(tB),
+                           tuple(float(v) for v in vB), form == K.FORM_PIPE_L_NU0, float(ab_ulps))
+
+
+def _exact_values_root(r, eta, form, tab, x, w, noise, rtol, curvature):
+    """A pipe's L(0,n) root (x, w) that its table resolves only to ``noise``, solved again
+    by Newton in x at fixed w on exact_values_det (mpmath's Bessel values at the exact A
+    and B, combined in double): about half the cost of an mpmath polish's evaluation. It
+    serves roots that the table's absolute accuracy holds back (near a zero-group-velocity
+    point, where D_x is small), not those next to a cutoff, where the double entries
+    themselves cancel (their bound says so, and EXACT_VALUES_SCREEN skips them first).
+    A step is accepted alone by the rule of _mp_polish (_one_step_enough, ``curvature``
+    from newton_curvature) or once it is below the resolution; the root is returned as
+    (x, dw/dx, backward error) if its bound (noise_of_values with EXACT_VALUES_AB_ULPS)
+    meets rtol, it stays within noisy_shift(noise) of x and its backward error is at most
+    max(BACKWARD_TOL, rtol); else None (the caller goes on to mpmath)."""
+    from ._pipe_longitudinal import noise_of_values, pipe_values
+
+    X, u = x * x, w * w
+    (mA, tA, vA), (mB, tB, vB) = pipe_values(r * u - X, tab), pipe_values(u - X, tab)
+    if mA < 0 or mB < 0 or not noise_of_values(x, w, r, float(eta), mA, tA, vA, mB, tB, vB, form == K.FORM_PIPE_L_NU0,
+                                               EXACT_VALUES_AB_ULPS)[3] <= EXACT_VALUES_SCREEN * rtol:
+        return None
+    x0 = x
+    for _ in range(EXACT_VALUES_ITER):
+        D, Dx, Dw, bound = exact_values_det(x, w, r, eta, form)
+        if not (bound <= rtol and Dx != 0.0 and Dw != 0.0 and math.isfinite(D)):
+            return None
+        step = D / Dx
+        x_eval, slope = x, -Dx / Dw
+        x -= step
+        if abs(step) <= bound * abs(x):
+            break
+        if _one_step_enough(curvature, step, 1e-3 * rtol, x):
+            slope -= curvature[1] * step  # carried to the new x, as _mp_polish does
+            break
+    else:
+        return None
+    res = float(K._backward_error(x_eval, w, D, Dx, Dw))
+    if abs(x - x0) <= noisy_shift(noise) * x0 and x > 0.0 and res <= max(BACKWARD_TOL, rtol):
+        return x, slope, res
+    return None
+
+
 @functools.lru_cache(maxsize=128)
 def _dilatational_zeros_p(r: float, w_limit: float) -> np.ndarray:
     """The zeros p = w sqrt(r) of 2 J1(p)/p - J0(p)/r up to w_limit (read-only)."""
@@ -890,13 +962,16 @@ def _polish_noisy_roots(r, eta, form, tab, wq, x, slope, conv, res, reason, apar
             got = _cutoff_local_root(r, eta, form, tab, x0, w0, n0, rtol, maxiter, order)
         if got is None and K.gazis_pipe_f(form) and not mp_dps:
             got = _thin_rescue(r, eta, order, x0, w0, n0, rtol)
+        # (the one-step rule's curvature, for the last two: in double precision, at x0)
+        curv = newton_curvature(x0, w0, r, form, tab) if got is None and n0 <= ONE_STEP_NOISE else None
+        if got is None and form in (K.FORM_PIPE_L, K.FORM_PIPE_L_NU0) and not mp_dps:
+            got = _exact_values_root(r, eta, form, tab, x0, w0, n0, rtol, curv)
         if got is not None:
             apart[i] = True
             x[i], slope[i], res[i] = got
             conv[i], reason[i] = True, ""
             continue
         dps, tol = _polish_digits(noisy_dps(noise[i]) - RESCUE_DPS, mp_dps, rtol)
-        curv = newton_curvature(x0, w0, r, form, tab) if n0 <= ONE_STEP_NOISE else None
         xi, si, ok, ri = _mp_polish(x[i], wq[i], r, dps, maxiter, tol=tol, order=order,
                                     max_shift=shift, eta=eta, curvature=curv)
         apart[i] = True
