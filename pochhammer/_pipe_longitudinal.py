@@ -413,19 +413,22 @@ def _det4(c0, c1, c2, c3):
             - _minor(c1, c3, 0) * _minor(c0, c2, 2) + _minor(c2, c3, 0) * _minor(c0, c1, 2))
 
 
-def mp_pipe_values(x, w, r, eta, ctx, scaled=False):
+def mp_pipe_values(x, w, r, eta, ctx, scaled=False, fields=(True, True)):
     """(modA, tA, vA, modB, tB, vB) of :func:`combine_pipe_l` in the mpmath context
     ``ctx`` at the exact A = r w^2 - x^2 and B = w^2 - x^2 of the mpf (or float) x, w, r,
     the pair of each field chosen by the same rule as the table's; the (I0, K0) pair
     unscaled, or with ``scaled`` as the table holds it (I-set times e^{-t}, K-set times
-    e^{t a}, which keeps its entries bounded in double precision)."""
+    e^{t a}, which keeps its entries bounded in double precision). ``fields``: which of
+    the two (A, B) to compute; a field not asked for is (None, None, None)."""
     a = ctx.mpf(eta)
     x, w, r = ctx.mpf(x), ctx.mpf(w), ctx.mpf(r)
     X = x * x
     s_switch = switch_piece(float(eta)) * PIECE_WIDTH
     out = []
-    for c in (r * w * w - X, w * w - X):
-        if c < 0 and ctx.sqrt(-c) >= s_switch:
+    for c, wanted in zip((r * w * w - X, w * w - X), fields):
+        if not wanted:
+            out += [None, None, None]
+        elif c < 0 and ctx.sqrt(-c) >= s_switch:
             t = ctx.sqrt(-c)
             (i0a, k0a), (i1a, k1a) = ik_n1_n(ctx, 1, t * a)
             (i0, k0), (i1, k1) = ik_n1_n(ctx, 1, t)
@@ -543,20 +546,22 @@ def pipe_det_noise(x, w, r, tab, nu0):
     mB, tB, vB = pipe_values(u - X, tab)
     if mA < 0 or mB < 0:
         return math.nan, math.nan, math.nan, math.inf
-    return noise_of_values(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0, PIPE_L_AB_ULPS)
+    return noise_of_values(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0, PIPE_L_AB_ULPS, PIPE_L_AB_ULPS)
 
 
 @numba.njit(cache=True)
-def noise_of_values(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0, ab_ulps):
+def noise_of_values(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0, a_ulps, b_ulps):
     """(D, D_x, D_w, bound) of :func:`combine_pipe_l_ab` from the values of both pairs
     (the table's, or mpmath's rounded to double): the bound eps (VALUE_ULPS perm|M| +
-    ``ab_ulps`` (|D_A| (|r w^2| + x^2) + |D_B| (w^2 + x^2))) / |x D_x| of
-    :func:`pipe_det_noise`; infinite where it cannot be formed."""
+    ``a_ulps`` |D_A| (|r w^2| + x^2) + ``b_ulps`` |D_B| (w^2 + x^2)) / |x D_x| of
+    :func:`pipe_det_noise` (each field's weight standing for what its values are good
+    to); infinite where it cannot be formed."""
     D, Dx, Dw, P, D_A, D_B = combine_pipe_l_ab(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0)
     X = x * x
     u = w * w
     den = abs(x * Dx)
-    n = VALUE_ULPS * abs(P) + ab_ulps * (abs(D_A) * (abs(r * u) + X) + abs(D_B) * (u + X))
+    ta, tb = abs(D_A) * (abs(r * u) + X), abs(D_B) * (u + X)
+    n = VALUE_ULPS * abs(P) + (a_ulps * (ta + tb) if a_ulps == b_ulps else a_ulps * ta + b_ulps * tb)
     v = 2.220446049250313e-16 * n / den if den > 0.0 else math.inf
     return D, Dx, Dw, v if math.isfinite(v) else math.inf
 

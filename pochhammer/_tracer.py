@@ -835,6 +835,12 @@ def _thin_rescue(r, eta, order, x, w, noise, rtol, in_w=False):
 #: would be needed 1.18 times over for the bound to be 3x every error after the step;
 #: with 2 the smallest ratio is 4.1 (median 31).
 EXACT_VALUES_AB_ULPS = 2.0
+#: ... and of the field whose values stay the table's, where only the other field's are
+#: mpmath's (half the cost; _exact_values_root takes it where its bound allows): the
+#: table's PIPE_L_AB_ULPS (30) covered both fields' table errors together; one field's
+#: alone needed up to 33 (B's values exact, just above a cutoff of nu -0.5, eta 0.1) for
+#: the bound to be 3x the error on the same 610 roots; with 45 the smallest ratio is 4.0.
+EXACT_VALUES_TABLE_ULPS = 45.0
 #: Evaluations an exact-values rescue (_exact_values_root) may spend before it gives up.
 EXACT_VALUES_ITER = 3
 #: ... and it is not tried where the same bound formed from the table's values (free: no
@@ -844,23 +850,34 @@ EXACT_VALUES_ITER = 3
 EXACT_VALUES_SCREEN = 2.0
 
 
-def exact_values_det(x: float, w: float, r: float, eta: float, form: int,
-                     ab_ulps: float = EXACT_VALUES_AB_ULPS) -> tuple:
+def exact_values_det(x: float, w: float, r: float, eta: float, form: int, tab=None,
+                     exact: tuple = (True, True), ab_ulps: float = EXACT_VALUES_AB_ULPS) -> tuple:
     """(D, D_x, D_w, bound) of a pipe's L(0,n) determinant at (x, w) from mpmath's Bessel
     values and their c-derivatives at the exact A and B (mp_pipe_values at RESCUE_DPS
     digits), rounded to double and combined in double precision; the bound as the
-    table's (noise_of_values) with ``ab_ulps`` for its A-and-B term."""
-    from ._pipe_longitudinal import mp_pipe_values, noise_of_values
+    table's (noise_of_values) with ``ab_ulps`` for its A-and-B term. ``exact``: which
+    fields (A, B) take mpmath's values; the other takes the table's (``tab``), and its
+    share of the A-and-B term the weight EXACT_VALUES_TABLE_ULPS."""
+    from ._pipe_longitudinal import mp_pipe_values, noise_of_values, pipe_values
 
-    mA, tA, vA, mB, tB, vB = mp_pipe_values(x, w, r, eta, _mp_context(RESCUE_DPS), scaled=True)
-    return noise_of_values(x, w, r, float(eta), mA, float(tA), tuple(float(v) for v in vA), mB, float(tB),
-                           tuple(float(v) for v in vB), form == K.FORM_PIPE_L_NU0, float(ab_ulps))
+    mp = mp_pipe_values(x, w, r, eta, _mp_context(RESCUE_DPS), scaled=True, fields=exact)
+    args, ulps = [], []
+    for c, take, (mode, t, v) in zip((r * w * w - x * x, w * w - x * x), exact, (mp[:3], mp[3:])):
+        if take:
+            args += [mode, float(t), tuple(float(q) for q in v)]
+        else:
+            args += list(pipe_values(c, tab))
+        ulps.append(float(ab_ulps) if take else EXACT_VALUES_TABLE_ULPS)
+    if args[0] < 0 or args[3] < 0:  # (outside the table)
+        return math.nan, math.nan, math.nan, math.inf
+    return noise_of_values(x, w, r, float(eta), *args, form == K.FORM_PIPE_L_NU0, *ulps)
 
 
 def _exact_values_root(r, eta, form, tab, x, w, noise, rtol, curvature):
     """A pipe's L(0,n) root (x, w) that its table resolves only to ``noise``, solved again
     by Newton in x at fixed w on exact_values_det (mpmath's Bessel values at the exact A
-    and B, combined in double): about half the cost of an mpmath polish's evaluation. It
+    and B, combined in double; of one field only where the other's table share of the
+    bound leaves room): a half or a quarter of the cost of an mpmath polish. It
     serves roots that the table's absolute accuracy holds back (near a zero-group-velocity
     point, where D_x is small), not those next to a cutoff, where the double entries
     themselves cancel (their bound says so, and EXACT_VALUES_SCREEN skips them first).
@@ -873,12 +890,32 @@ def _exact_values_root(r, eta, form, tab, x, w, noise, rtol, curvature):
 
     X, u = x * x, w * w
     (mA, tA, vA), (mB, tB, vB) = pipe_values(r * u - X, tab), pipe_values(u - X, tab)
-    if mA < 0 or mB < 0 or not noise_of_values(x, w, r, float(eta), mA, tA, vA, mB, tB, vB, form == K.FORM_PIPE_L_NU0,
-                                               EXACT_VALUES_AB_ULPS)[3] <= EXACT_VALUES_SCREEN * rtol:
+    if mA < 0 or mB < 0:
         return None
+
+    def predicted(a_ulps, b_ulps):  # the bound from the table's values: no mpmath
+        return noise_of_values(x, w, r, float(eta), mA, tA, vA, mB, tB, vB, form == K.FORM_PIPE_L_NU0,
+                               a_ulps, b_ulps)[3]
+
+    # one field in mpmath (half the cost) where the other's table share leaves room;
+    # both where only that meets rtol (or where one alone just missed it)
+    e, t = EXACT_VALUES_AB_ULPS, EXACT_VALUES_TABLE_ULPS
+    tries = [ex for ex, p in (((False, True), predicted(t, e)), ((True, False), predicted(e, t))) if p <= rtol][:1]
+    if predicted(e, e) <= EXACT_VALUES_SCREEN * rtol:
+        tries.append((True, True))
+    for exact in tries:
+        got = _exact_values_newton(r, eta, form, tab, x, w, noise, rtol, curvature, exact)
+        if got is not None:
+            return got
+    return None
+
+
+def _exact_values_newton(r, eta, form, tab, x, w, noise, rtol, curvature, exact):
+    """The Newton iteration of :func:`_exact_values_root` on exact_values_det with the
+    fields ``exact`` from mpmath."""
     x0 = x
     for _ in range(EXACT_VALUES_ITER):
-        D, Dx, Dw, bound = exact_values_det(x, w, r, eta, form)
+        D, Dx, Dw, bound = exact_values_det(x, w, r, eta, form, tab, exact)
         if not (bound <= rtol and Dx != 0.0 and Dw != 0.0 and math.isfinite(D)):
             return None
         step = D / Dx

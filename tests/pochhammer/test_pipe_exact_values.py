@@ -97,8 +97,9 @@ def test_the_bound_is_three_times_the_error_after_its_step(monkeypatch, nu, eta)
     """EXACT_VALUES_AB_ULPS's calibration, on pipes apart from it: of the double roots just
     above the first three cutoffs (f / f_c - 1 = 1e-8 to 1e-2) and at 40 random
     frequencies to w = 40 whose table bound exceeds 3e-14, MAX_CHECKED at random: one
-    Newton step on exact_values_det lands within a third of that evaluation's bound of
-    the oracle's root, and every root _exact_values_root accepts meets rtol."""
+    Newton step on exact_values_det (both fields' values from mpmath, or one field's)
+    lands within a third of that evaluation's bound of the oracle's root, and every root
+    _exact_values_root accepts meets rtol."""
     r = r_of(nu)
     pipe = ph.Pipe.from_speeds(inner_radius=eta, outer_radius=1.0, density=1.0, c_p=1.0 / math.sqrt(r), c_s=1.0)
     rng = np.random.default_rng(1225)
@@ -115,14 +116,14 @@ def test_the_bound_is_three_times_the_error_after_its_step(monkeypatch, nu, eta)
     tested = accepted = 0
     for i in pick:
         x0, w0 = float(roots.x[i]), float(wq[i])
-        D, Dx, Dw, bound = tracer.exact_values_det(x0, w0, r, eta, form)
-        x1 = x0 - D / Dx
-        try:  # (one precision: x1 is within 1e-11 of the root it is compared with)
-            ref = PL.mp_root_near(x1, w0, r, eta, dps=40)
+        try:  # (one precision: x0 is within 1e-9 of the root it is compared with)
+            ref = PL.mp_root_near(x0, w0, r, eta, dps=40)
         except ValueError:
             continue
-        err = abs(x1 - ref) / ref
-        assert err <= bound / 3.0, (nu, eta, x0, w0, err, bound)
+        for exact in ((True, True), (False, True), (True, False)):  # both fields, or one
+            D, Dx, Dw, bound = tracer.exact_values_det(x0, w0, r, eta, form, tab, exact)
+            err = abs(x0 - D / Dx - ref) / ref
+            assert err <= bound / 3.0, (nu, eta, x0, w0, exact, err, bound)
         tested += 1
         curv = tracer.newton_curvature(x0, w0, r, form, tab) if noise[i] <= tracer.ONE_STEP_NOISE else None
         got = tracer._exact_values_root(r, eta, form, tab, x0, w0, float(noise[i]), RTOL, curv)
