@@ -123,6 +123,17 @@ def mp_root_near(x0, w, ratio, eta, dps=40):
                                      tol=mpmath.mpf(10) ** (-2 * dps // 3)))
 
 
+def mp_root_checked(x0, w, ratio, eta):
+    """:func:`mp_root_near` where its secant at 50 and 80 digits agrees (None where it does
+    not, or does not converge: it left for another root)."""
+    try:
+        a = mp_root_near(x0, w, ratio, eta, dps=50)
+        b = mp_root_near(x0, w, ratio, eta, dps=80)
+    except ValueError:
+        return None
+    return a if abs(a - b) <= 1e-15 * abs(b) else None
+
+
 def scan_between_lines(det, w, ratio, x_max, points):
     """Every real x in (0, x_max) with det(x) = 0 at fixed w: sign changes of a scan in
     each open interval between the lines A = 0 (x = w sqrt(ratio)) and B = 0 (x = w),

@@ -27,17 +27,6 @@ def _cutoffs(r, eta, count):
     return ph.cutoff_frequencies(_pipe(r, eta), count, family="longitudinal") * 2 * math.pi
 
 
-def _oracle(x0, w, r, eta):
-    """The oracle's root next to x0, where its secant at 50 and 80 digits agrees (None
-    where it does not, or does not converge: it left for another root)."""
-    try:
-        a = PL.mp_root_near(x0, w, r, eta, dps=50)
-        b = PL.mp_root_near(x0, w, r, eta, dps=80)
-    except ValueError:
-        return None
-    return a if abs(a - b) <= 1e-15 * abs(b) else None
-
-
 def test_k0_value_is_the_4x4_at_k_0():
     """w^4 q1 R (the two factors in mpmath) is the 4x4 at x = 0, and each factor vanishes
     at the cutoffs of its family (where the independent oracle's k = 0 determinant does)."""
@@ -75,7 +64,7 @@ def test_roots_next_to_cutoffs_meet_rtol_partly_without_mpmath(monkeypatch, nu, 
             if x > 0.05 * w:  # this cutoff's branch leaves k = 0 backwards
                 continue
             assert roots.converged[i]
-            ref = _oracle(x, w, r, eta)
+            ref = PL.mp_root_checked(x, w, r, eta)
             if ref is None:
                 continue
             assert abs(x - ref) <= RTOL * ref, (nu, eta, wc, d, x, ref)
@@ -103,7 +92,7 @@ def test_w5_leaves_its_roots_next_to_cutoffs_to_no_polish(monkeypatch):
             if np.min(np.abs(wq[i] / cut - 1.0)) < 2e-3 and roots.x[i] < 0.05 * wq[i]]
     assert len(near) >= 3
     for i in near:
-        ref = _oracle(float(roots.x[i]), float(wq[i]), r, eta)
+        ref = PL.mp_root_checked(float(roots.x[i]), float(wq[i]), r, eta)
         assert ref is not None and abs(roots.x[i] - ref) <= RTOL * ref, (wq[i], roots.x[i], ref)
 
 
@@ -128,7 +117,7 @@ def test_bound_is_three_times_the_error():
         for x0 in roots.x[(roots.x > 0) & (roots.x <= P.LOCAL_MAX_X_RATIO * w)]:
             start = float(x0) * (1 + 1e-10 * rng.standard_normal())
             x, _, _, bound, ok = P.local_pipe_root(r, eta, tab, start, w, RTOL, 30)
-            ref = _oracle(float(x0), w, r, eta)
+            ref = PL.mp_root_checked(float(x0), w, r, eta)
             if not ok or ref is None:
                 continue
             err = abs(x - ref) / ref

@@ -20,17 +20,6 @@ from pochhammer._tracer import solve_roots
 RTOL = 1e-12
 
 
-def _oracle(x0, w, r, eta):
-    """The oracle's root next to x0, where its secant at 50 and 80 digits agrees (None
-    where it does not, or does not converge: it left for another root)."""
-    try:
-        a = PL.mp_root_near(x0, w, r, eta, dps=50)
-        b = PL.mp_root_near(x0, w, r, eta, dps=80)
-    except ValueError:
-        return None
-    return a if abs(a - b) <= 1e-15 * abs(b) else None
-
-
 def _double_roots(monkeypatch, r, eta, w):
     """The double roots as the root queries leave them (no root solved again)."""
     with monkeypatch.context() as mp:
@@ -87,7 +76,7 @@ def test_w5_polishes_no_root_in_mpmath_and_its_rescued_roots_are_the_oracles(mon
     wq = w[roots.query]
     for x, wv in served:
         (i,) = np.flatnonzero((roots.x == x) & (wq == wv))
-        ref = _oracle(x, wv, r, eta)
+        ref = PL.mp_root_checked(x, wv, r, eta)
         assert ref is not None and abs(x - ref) <= RTOL * ref, (x, wv, ref)
 
 
