@@ -883,9 +883,11 @@ def _exact_values_root(r, eta, form, tab, x, w, noise, rtol, curvature):
     themselves cancel (their bound says so, and EXACT_VALUES_SCREEN skips them first).
     A step is accepted alone by the rule of _mp_polish (_one_step_enough, ``curvature``
     from newton_curvature) or once it is below the resolution; the root is returned as
-    (x, dw/dx, backward error) if its bound (noise_of_values with EXACT_VALUES_AB_ULPS)
-    meets rtol, it stays within noisy_shift(noise) of x and its backward error is at most
-    max(BACKWARD_TOL, rtol); else None (the caller goes on to mpmath)."""
+    (x, dw/dx, backward error) if its bound (noise_of_values, each field's share of the
+    A-and-B term weighted EXACT_VALUES_AB_ULPS where its values are mpmath's and
+    EXACT_VALUES_TABLE_ULPS where they are the table's) meets rtol, it stays within
+    noisy_shift(noise) of x and its backward error is at most max(BACKWARD_TOL, rtol);
+    else None (the caller goes on to mpmath)."""
     from ._pipe_longitudinal import noise_of_values, pipe_values
 
     X, u = x * x, w * w
