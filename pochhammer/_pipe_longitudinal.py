@@ -342,8 +342,8 @@ def _d_minors(c0, c1, c2, c3, p, t):
 
 @register_jitable
 def _expand(m, n):
-    """The Laplace expansion of :func:`_det4` from the minors m of rows 0, 1 and n of rows
-    2, 3 (both as :func:`_minors`)."""
+    """The 4x4's determinant by its Laplace expansion, from the minors m of rows 0, 1 and
+    n of rows 2, 3 (both as :func:`_minors`)."""
     return m[0] * n[5] - m[1] * n[4] + m[2] * n[3] + m[3] * n[2] - m[4] * n[1] + m[5] * n[0]
 
 
@@ -408,9 +408,7 @@ def _minor(ci, cj, p):
 def _det4(c0, c1, c2, c3):
     """Determinant of the 4x4 with columns c0..c3, by its Laplace expansion in the rows at
     r = a (0, 1) and at r = 1 (2, 3)."""
-    return (_minor(c0, c1, 0) * _minor(c2, c3, 2) - _minor(c0, c2, 0) * _minor(c1, c3, 2)
-            + _minor(c0, c3, 0) * _minor(c1, c2, 2) + _minor(c1, c2, 0) * _minor(c0, c3, 2)
-            - _minor(c1, c3, 0) * _minor(c0, c2, 2) + _minor(c2, c3, 0) * _minor(c0, c1, 2))
+    return _expand(_minors(c0, c1, c2, c3, 0), _minors(c0, c1, c2, c3, 2))
 
 
 def mp_pipe_values(x, w, r, eta, ctx, scaled=False, fields=(True, True)):
@@ -560,8 +558,7 @@ def noise_of_values(x, w, r, a, mA, tA, vA, mB, tB, vB, nu0, a_ulps, b_ulps):
     X = x * x
     u = w * w
     den = abs(x * Dx)
-    ta, tb = abs(D_A) * (abs(r * u) + X), abs(D_B) * (u + X)
-    n = VALUE_ULPS * abs(P) + (a_ulps * (ta + tb) if a_ulps == b_ulps else a_ulps * ta + b_ulps * tb)
+    n = VALUE_ULPS * abs(P) + a_ulps * abs(D_A) * (abs(r * u) + X) + b_ulps * abs(D_B) * (u + X)
     v = 2.220446049250313e-16 * n / den if den > 0.0 else math.inf
     return D, Dx, Dw, v if math.isfinite(v) else math.inf
 
